@@ -1,0 +1,283 @@
+//! A running drive-train simulation: parameters, assembled model, state and inputs.
+
+use std::fmt;
+
+use nalgebra::DVector;
+
+use crate::model::chain::Chain;
+use crate::model::geometry::Ratios;
+use crate::model::params::{ParameterError, Parameters, SolverKind};
+use crate::model::system::{Output, Outputs, StateSpace};
+use crate::solver::exact::DiscretisationCache;
+use crate::solver::rk4;
+
+/// Why a simulation call was refused. The simulation is unchanged after any error.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    /// A parameter failed validation.
+    Parameter(ParameterError),
+    /// An input (or its slope) is not finite.
+    Input {
+        /// Interface name, e.g. `"Q1"` or `"der(Q1)"`.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A step size that is not finite and positive.
+    StepSize(f64),
+    /// A state vector of the wrong length or with non-finite entries.
+    State(String),
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Parameter(e) => e.fmt(f),
+            Error::Input { name, value } => write!(f, "{name} = {value} must be finite"),
+            Error::StepSize(h) => write!(f, "step size h = {h} s must be finite and > 0"),
+            Error::State(why) => write!(f, "invalid state: {why}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<ParameterError> for Error {
+    fn from(e: ParameterError) -> Self {
+        Error::Parameter(e)
+    }
+}
+
+/// A drive-train simulation in rigid-relative coordinates.
+///
+/// The state is x = [θ_rotor, d_1 … d_{n−1}, ω_rotor, ḋ_1 … ḋ_{n−1}] with θ = s θ_rotor + d; see
+/// [`crate::model::system`]. Inputs u = (Q1, Q2) [N·m] hold over a step, or ramp with the
+/// slopes set by [`Drivetrain::set_input_slopes`].
+#[derive(Debug, Clone)]
+pub struct Drivetrain {
+    params: Parameters,
+    chain: Chain,
+    system: StateSpace,
+    rho: f64,
+    /// z = [x, u, u̇]: the state followed by the inputs, the vector the exact step multiplies.
+    z: DVector<f64>,
+    scratch: DVector<f64>,
+    time: f64,
+    cache: DiscretisationCache,
+}
+
+impl Drivetrain {
+    /// A simulation at t = 0 with zero inputs: validates `params`, assembles the model and starts
+    /// every shaft at its rigid speed for `omega_rotor_start` (and, with `preload`, at the static
+    /// deflection under zero load, i.e. none).
+    pub fn new(params: Parameters) -> Result<Self, Error> {
+        Self::with_inputs(params, [0.0, 0.0])
+    }
+
+    /// A simulation at t = 0 with inputs `u` = (Q1, Q2) [N·m]. With `params.preload` the chain
+    /// starts at the quasi-static deflection under `u`, so it runs without a start-up transient.
+    pub fn with_inputs(params: Parameters, u: [f64; 2]) -> Result<Self, Error> {
+        params.validate()?;
+        check_input("Q1", u[0])?;
+        check_input("Q2", u[1])?;
+        let chain = Chain::from_parameters(&params);
+        let system = StateSpace::new(&chain, params.beta);
+        let rho = rk4::spectral_radius(&system, params.beta);
+        let nx = system.states();
+        let mut sim = Self {
+            params,
+            chain,
+            system,
+            rho,
+            z: DVector::zeros(nx + 4),
+            scratch: DVector::zeros(nx),
+            time: 0.0,
+            cache: DiscretisationCache::new(),
+        };
+        sim.z[nx] = u[0];
+        sim.z[nx + 1] = u[1];
+        sim.reset_state(0.0);
+        Ok(sim)
+    }
+
+    /// Put the chain back to its initial condition at rotor angle `theta_rotor` [rad]: rigid
+    /// speed `omega_rotor_start`, and the quasi-static deflection under the present inputs when
+    /// `preload` is set (zero deflection otherwise).
+    pub fn reset_state(&mut self, theta_rotor: f64) {
+        let u = self.inputs();
+        let load = if self.params.preload { u } else { [0.0, 0.0] };
+        let x = self
+            .system
+            .quasi_static_state(&load, theta_rotor, self.params.omega_rotor_start);
+        let nx = self.system.states();
+        self.z.rows_mut(0, nx).copy_from(&x);
+    }
+
+    /// The parameters in use.
+    pub fn parameters(&self) -> &Parameters {
+        &self.params
+    }
+
+    /// The chain (inertias, springs, loads) in use.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// The state-space form in use.
+    pub fn system(&self) -> &StateSpace {
+        &self.system
+    }
+
+    /// Stage ratios.
+    pub fn ratios(&self) -> &Ratios {
+        &self.chain.ratios
+    }
+
+    /// Natural frequencies (eq. 25) [Hz], ascending, rigid-body 0 first.
+    pub fn natural_frequencies_hz(&self) -> &[f64] {
+        &self.system.natural_frequencies_hz
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Set the simulated time [s] (it does not enter the dynamics).
+    pub fn set_time(&mut self, t: f64) {
+        self.time = t;
+    }
+
+    /// The state x = [q, q'] in rigid-relative coordinates.
+    pub fn state(&self) -> DVector<f64> {
+        self.z.rows(0, self.system.states()).clone_owned()
+    }
+
+    /// Replace the state; it must have 2n finite entries.
+    pub fn set_state(&mut self, x: &[f64]) -> Result<(), Error> {
+        let nx = self.system.states();
+        if x.len() != nx {
+            return Err(Error::State(format!("{} entries, expected {nx}", x.len())));
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Error::State(format!("entry {i} = {} is not finite", x[i])));
+        }
+        self.z.rows_mut(0, nx).copy_from_slice(x);
+        Ok(())
+    }
+
+    /// Present inputs (Q1, Q2) [N·m].
+    pub fn inputs(&self) -> [f64; 2] {
+        let nx = self.system.states();
+        [self.z[nx], self.z[nx + 1]]
+    }
+
+    /// Present input slopes (dQ1/dt, dQ2/dt) [N·m/s].
+    pub fn input_slopes(&self) -> [f64; 2] {
+        let nx = self.system.states();
+        [self.z[nx + 2], self.z[nx + 3]]
+    }
+
+    /// Set the inputs Q1 (aerodynamic, driving) and Q2 (generator, braking) [N·m].
+    pub fn set_inputs(&mut self, q1: f64, q2: f64) -> Result<(), Error> {
+        check_input("Q1", q1)?;
+        check_input("Q2", q2)?;
+        let nx = self.system.states();
+        self.z[nx] = q1;
+        self.z[nx + 1] = q2;
+        Ok(())
+    }
+
+    /// Set the input slopes [N·m/s] for a first-order hold: over the next steps the inputs ramp
+    /// as u(t + τ) = u(t) + u̇ τ. Zero slopes are the zero-order hold.
+    pub fn set_input_slopes(&mut self, dq1: f64, dq2: f64) -> Result<(), Error> {
+        check_input("der(Q1)", dq1)?;
+        check_input("der(Q2)", dq2)?;
+        let nx = self.system.states();
+        self.z[nx + 2] = dq1;
+        self.z[nx + 3] = dq2;
+        Ok(())
+    }
+
+    /// Advance by `h` [s] with the solver of the parameters. Ramped inputs end the step at
+    /// u + u̇ h, and the slopes stay in force.
+    pub fn step(&mut self, h: f64) -> Result<(), Error> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::StepSize(h));
+        }
+        let nx = self.system.states();
+        match self.params.solver {
+            SolverKind::Exact => {
+                let d = self.cache.get(&self.system, h);
+                d.apply(&self.z, &mut self.scratch);
+                self.z.rows_mut(0, nx).copy_from(&self.scratch);
+            }
+            SolverKind::Rk4 => {
+                let u = self.inputs();
+                let du = self.input_slopes();
+                let mut x = self.state();
+                rk4::step(&self.system, &mut x, &u, &du, h, rk4::substeps(self.rho, h));
+                self.z.rows_mut(0, nx).copy_from(&x);
+            }
+        }
+        let du = self.input_slopes();
+        if du != [0.0, 0.0] {
+            self.z[nx] += du[0] * h;
+            self.z[nx + 1] += du[1] * h;
+        }
+        self.time += h;
+        Ok(())
+    }
+
+    /// Number of RK4 sub-steps a step of `h` takes.
+    pub fn rk4_substeps(&self, h: f64) -> usize {
+        rk4::substeps(self.rho, h)
+    }
+
+    /// All outputs now.
+    pub fn outputs(&self) -> Outputs {
+        let nx = self.system.states();
+        let x = self.z.rows(0, nx).clone_owned();
+        self.system.outputs(&x, &self.inputs())
+    }
+
+    /// One output now.
+    pub fn output(&self, which: Output) -> f64 {
+        if which == Output::DeltaVib {
+            return self.output(Output::Delta) - self.output(Output::DeltaSync);
+        }
+        let nx = self.system.states();
+        let r = which as usize;
+        let c = &self.system.c;
+        let d = &self.system.d;
+        let mut y = 0.0;
+        for j in 0..nx {
+            y += c[(r, j)] * self.z[j];
+        }
+        y + d[(r, 0)] * self.z[nx] + d[(r, 1)] * self.z[nx + 1]
+    }
+
+    /// Exact first time derivative of an output now, given the input slopes.
+    pub fn output_rate(&self, which: Output) -> f64 {
+        self.system
+            .output_rate(which, &self.state(), &self.inputs(), &self.input_slopes())
+    }
+
+    /// Rotor angle θ_rotor [rad].
+    pub fn theta_rotor(&self) -> f64 {
+        self.z[0]
+    }
+
+    /// Kinetic plus elastic energy [J].
+    pub fn energy(&self) -> f64 {
+        self.system.energy(&self.state())
+    }
+}
+
+fn check_input(name: &'static str, value: f64) -> Result<(), Error> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::Input { name, value })
+    }
+}

@@ -1,0 +1,25 @@
+//! Torsional dynamics of a 1.5 MW wind-turbine drive train with a flexible sun-gear shaft,
+//! after Liu, Zhao and Zheng, "Research on dynamical characteristics of wind turbine drive train
+//! with flexible shaft", with the corrections documented in `docs/model.md`.
+//!
+//! The crate is both a Rust library and, through [`fmi2`], the FMI 2.0 Co-Simulation FMU
+//! `Gearbox.fmu`.
+//!
+//! ```
+//! use gearbox::{Drivetrain, Parameters};
+//! let mut sim = Drivetrain::new(Parameters::default()).unwrap();
+//! sim.set_inputs(768.7e3, 7958.0).unwrap();
+//! for _ in 0..1000 {
+//!     sim.step(1e-3).unwrap();
+//! }
+//! let y = sim.outputs();
+//! assert!(y.m > 0.0);
+//! ```
+
+pub mod drivetrain;
+pub mod model;
+pub mod solver;
+
+pub use drivetrain::{Drivetrain, Error};
+pub use model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
+pub use model::system::{Output, Outputs};

@@ -1,0 +1,291 @@
+//! The chain as a first-order state-space system in rigid-relative coordinates.
+//!
+//! Absolute angles grow without bound while the deflections stay ~1e-4 rad, so the state is
+//! q = [θ_rotor, d_1, …, d_{n−1}] with θ = s θ_rotor + d (d_0 = 0): θ = T q, T = [s | e_1 … e_{n−1}].
+//! In these coordinates the stiffness matrix Tᵀ K T has an exactly zero first row and column
+//! (K s = 0 is used exactly, not through rounding), so the rotor angle never feeds the dynamics
+//! and every output is computed from the deflections d.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::chain::Chain;
+use super::modal;
+
+/// Index of each output in [`Outputs::as_array`] order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Output {
+    /// δ = θ_gen − N θ_rotor [rad].
+    Delta = 0,
+    /// Quasi-static part of δ [rad].
+    DeltaSync = 1,
+    /// Free-vibration part δ − δ_sync [rad].
+    DeltaVib = 2,
+    /// Sun-shaft torque M [N·m].
+    M = 3,
+    /// Sun-gear angular acceleration [rad/s²].
+    AlphaSun = 4,
+    /// Rotor speed [rad/s].
+    OmegaRotor = 5,
+    /// Generator speed [rad/s].
+    OmegaGen = 6,
+}
+
+/// Number of outputs.
+pub const N_OUTPUTS: usize = 7;
+
+impl Output {
+    /// All outputs in order.
+    pub const ALL: [Output; N_OUTPUTS] = [
+        Output::Delta,
+        Output::DeltaSync,
+        Output::DeltaVib,
+        Output::M,
+        Output::AlphaSun,
+        Output::OmegaRotor,
+        Output::OmegaGen,
+    ];
+}
+
+/// The outputs of the model at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outputs {
+    /// δ = θ_gen − N θ_rotor [rad] (eq. 19, at the generator shaft).
+    pub delta: f64,
+    /// δ_sync: δ of the quasi-static solution under the present inputs [rad] (eq. 23, corrected).
+    pub delta_sync: f64,
+    /// δ_vib = δ − δ_sync [rad] (eq. 23, corrected).
+    pub delta_vib: f64,
+    /// Sun-shaft torque M = k_s (θ_sun − θ_4) [N·m] (eq. 24).
+    pub m: f64,
+    /// Sun-gear angular acceleration [rad/s²].
+    pub alpha_sun: f64,
+    /// Rotor speed [rad/s].
+    pub omega_rotor: f64,
+    /// Generator speed [rad/s].
+    pub omega_gen: f64,
+}
+
+impl Outputs {
+    /// Outputs in [`Output`] order.
+    pub fn as_array(&self) -> [f64; N_OUTPUTS] {
+        [
+            self.delta,
+            self.delta_sync,
+            self.delta_vib,
+            self.m,
+            self.alpha_sun,
+            self.omega_rotor,
+            self.omega_gen,
+        ]
+    }
+}
+
+/// The chain as x' = A x + B u, y = C x + D u, with x = [q, q'] and u = (Q1, Q2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpace {
+    /// Degrees of freedom n (the state has 2n entries).
+    pub dof: usize,
+    /// Mass matrix Tᵀ J T in rigid-relative coordinates.
+    pub mass: DMatrix<f64>,
+    /// Stiffness matrix Tᵀ K T, first row and column exactly zero.
+    pub stiffness: DMatrix<f64>,
+    /// Input map Tᵀ B.
+    pub input_map: DMatrix<f64>,
+    /// System matrix A (2n × 2n); its first column is exactly zero.
+    pub a: DMatrix<f64>,
+    /// Input matrix B (2n × 2).
+    pub b: DMatrix<f64>,
+    /// Output matrix C (outputs × 2n), rows in [`Output`] order.
+    pub c: DMatrix<f64>,
+    /// Feed-through D (outputs × 2), rows in [`Output`] order.
+    pub d: DMatrix<f64>,
+    /// Quasi-static deflection per unit input: q_static = S u (with q_static\[0\] = 0), n × 2.
+    pub quasi_static: DMatrix<f64>,
+    /// Natural frequencies (eq. 25) [Hz], ascending, the rigid-body 0 first.
+    pub natural_frequencies_hz: Vec<f64>,
+    /// Rigid shape s.
+    pub shape: DVector<f64>,
+}
+
+/// Row vector Tᵀ f of a functional f over θ, given that f·s = `along_shape` exactly.
+fn to_relative(f: &DVector<f64>, along_shape: f64) -> DVector<f64> {
+    let mut out = f.clone();
+    out[0] = along_shape;
+    out
+}
+
+impl StateSpace {
+    /// Assemble the state-space form of `chain` with damping C = β K.
+    pub fn new(chain: &Chain, beta: f64) -> Self {
+        let n = chain.dof();
+        let s = &chain.shape;
+        let mut t = DMatrix::identity(n, n);
+        t.set_column(0, s);
+        let j = chain.inertia_matrix();
+        let mass = t.transpose() * &j * &t;
+        let k_abs = chain.stiffness_matrix();
+        let mut stiffness = k_abs.clone();
+        stiffness.row_mut(0).fill(0.0);
+        stiffness.column_mut(0).fill(0.0);
+        let input_map = t.transpose() * &chain.input_map;
+
+        let mass_inv = mass
+            .clone()
+            .cholesky()
+            .map(|c| c.inverse())
+            .unwrap_or_else(|| {
+                mass.clone()
+                    .try_inverse()
+                    .unwrap_or_else(|| DMatrix::zeros(n, n))
+            });
+        let mk = &mass_inv * &stiffness;
+        let mb = &mass_inv * &input_map;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n))
+            .copy_from(&DMatrix::identity(n, n));
+        a.view_mut((n, 0), (n, n)).copy_from(&(-&mk));
+        a.view_mut((n, n), (n, n)).copy_from(&(-beta * &mk));
+        a.column_mut(0).fill(0.0);
+        let mut b = DMatrix::zeros(2 * n, 2);
+        b.view_mut((n, 0), (n, 2)).copy_from(&mb);
+
+        // Quasi-static solution: rigid acceleration a = (Tᵀ B u)_0 / M_00 carried by the
+        // deflections d_r = K_rr⁻¹ ((Tᵀ B u)_r − M_r0 a).
+        let mut quasi_static = DMatrix::zeros(n, 2);
+        if n > 1 {
+            let k_rr = stiffness.view((1, 1), (n - 1, n - 1)).clone_owned();
+            let accel = input_map.row(0) / mass[(0, 0)];
+            let rhs = input_map.view((1, 0), (n - 1, 2)) - mass.view((1, 0), (n - 1, 1)) * &accel;
+            if let Some(chol) = k_rr.cholesky() {
+                quasi_static
+                    .view_mut((1, 0), (n - 1, 2))
+                    .copy_from(&chol.solve(&rhs));
+            }
+        }
+
+        let delta = to_relative(&chain.delta_functional, 0.0);
+        let torque =
+            to_relative(&chain.springs[chain.sun_shaft].v, 0.0) * chain.sun_shaft_stiffness();
+        let sun = to_relative(&chain.sun_functional, chain.sun_functional.dot(s));
+        let gen = to_relative(&chain.gen_functional, chain.gen_functional.dot(s));
+
+        let mut c = DMatrix::zeros(N_OUTPUTS, 2 * n);
+        let mut d = DMatrix::zeros(N_OUTPUTS, 2);
+        c.view_mut((Output::Delta as usize, 0), (1, n))
+            .copy_from(&delta.transpose());
+        d.row_mut(Output::DeltaSync as usize)
+            .copy_from(&(delta.transpose() * &quasi_static));
+        c.view_mut((Output::DeltaVib as usize, 0), (1, n))
+            .copy_from(&delta.transpose());
+        d.row_mut(Output::DeltaVib as usize)
+            .copy_from(&(-(delta.transpose() * &quasi_static)));
+        c.view_mut((Output::M as usize, 0), (1, n))
+            .copy_from(&torque.transpose());
+        // α_sun = sunᵀ q'' with q'' = M⁻¹ (Tᵀ B u − K q − β K q').
+        let sun_row = sun.transpose() * &mass_inv;
+        let sun_k = &sun_row * &stiffness;
+        c.view_mut((Output::AlphaSun as usize, 0), (1, n))
+            .copy_from(&(-&sun_k));
+        c.view_mut((Output::AlphaSun as usize, n), (1, n))
+            .copy_from(&(-beta * &sun_k));
+        d.row_mut(Output::AlphaSun as usize)
+            .copy_from(&(&sun_row * &input_map));
+        c[(Output::OmegaRotor as usize, n)] = 1.0;
+        c.view_mut((Output::OmegaGen as usize, n), (1, n))
+            .copy_from(&gen.transpose());
+
+        let natural_frequencies_hz = modal::natural_frequencies_hz(&mass, &stiffness);
+        Self {
+            dof: n,
+            mass,
+            stiffness,
+            input_map,
+            a,
+            b,
+            c,
+            d,
+            quasi_static,
+            natural_frequencies_hz,
+            shape: s.clone(),
+        }
+    }
+
+    /// Number of states 2n.
+    pub fn states(&self) -> usize {
+        2 * self.dof
+    }
+
+    /// Largest natural angular frequency ω_max [rad/s].
+    pub fn omega_max(&self) -> f64 {
+        self.natural_frequencies_hz.last().copied().unwrap_or(0.0) * 2.0 * std::f64::consts::PI
+    }
+
+    /// All outputs for state `x` and inputs `u`.
+    pub fn outputs(&self, x: &DVector<f64>, u: &[f64; 2]) -> Outputs {
+        let mut y = [0.0; N_OUTPUTS];
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = self.output(Output::ALL[i], x, u);
+        }
+        Outputs {
+            delta: y[0],
+            delta_sync: y[1],
+            delta_vib: y[2],
+            m: y[3],
+            alpha_sun: y[4],
+            omega_rotor: y[5],
+            omega_gen: y[6],
+        }
+    }
+
+    /// One output for state `x` and inputs `u`.
+    pub fn output(&self, which: Output, x: &DVector<f64>, u: &[f64; 2]) -> f64 {
+        if which == Output::DeltaVib {
+            // δ_vib is defined as δ − δ_sync: computed so, the parts add up exactly.
+            return self.output(Output::Delta, x, u) - self.output(Output::DeltaSync, x, u);
+        }
+        let r = which as usize;
+        self.c.row(r).transpose().dot(x) + self.d[(r, 0)] * u[0] + self.d[(r, 1)] * u[1]
+    }
+
+    /// First time derivative of an output, for inputs u ramping with slopes u̇:
+    /// ẏ = C (A x + B u) + D u̇.
+    pub fn output_rate(&self, which: Output, x: &DVector<f64>, u: &[f64; 2], du: &[f64; 2]) -> f64 {
+        let r = which as usize;
+        let xdot = self.derivative(x, u);
+        self.c.row(r).transpose().dot(&xdot) + self.d[(r, 0)] * du[0] + self.d[(r, 1)] * du[1]
+    }
+
+    /// State derivative A x + B u.
+    pub fn derivative(&self, x: &DVector<f64>, u: &[f64; 2]) -> DVector<f64> {
+        let mut xdot = &self.a * x;
+        xdot += self.b.column(0) * u[0];
+        xdot += self.b.column(1) * u[1];
+        xdot
+    }
+
+    /// Kinetic plus elastic energy ½ q'ᵀ M q' + ½ qᵀ K q [J].
+    pub fn energy(&self, x: &DVector<f64>) -> f64 {
+        let n = self.dof;
+        let q = x.rows(0, n);
+        let v = x.rows(n, n);
+        0.5 * (v.transpose() * &self.mass * v)[(0, 0)]
+            + 0.5 * (q.transpose() * &self.stiffness * q)[(0, 0)]
+    }
+
+    /// The state of the quasi-static solution under `u`, with rotor angle `theta_rotor` and every
+    /// shaft at its rigid speed for rotor speed `omega_rotor`.
+    pub fn quasi_static_state(
+        &self,
+        u: &[f64; 2],
+        theta_rotor: f64,
+        omega_rotor: f64,
+    ) -> DVector<f64> {
+        let n = self.dof;
+        let mut x = DVector::zeros(2 * n);
+        let qs = &self.quasi_static * nalgebra::Vector2::new(u[0], u[1]);
+        x.rows_mut(0, n).copy_from(&qs);
+        x[0] = theta_rotor;
+        x[n] = omega_rotor;
+        x
+    }
+}

@@ -1,0 +1,120 @@
+//! Exact discretisation by the matrix exponential of the augmented system.
+//!
+//! For x' = A x + B u with u(τ) = u₀ + u̇ τ over a step of length h,
+//! exp([[A, B, 0], [0, 0, I], [0, 0, 0]] h) = [[Φ, Γ₀, Γ₁], [0, I, hI], [0, 0, I]] and
+//! x(h) = Φ x₀ + Γ₀ u₀ + Γ₁ u̇ exactly (u̇ = 0 is the zero-order hold).
+//!
+//! Positions and velocities differ in scale by the highest natural frequency, which makes A badly
+//! balanced; the exponential is taken of the similar matrix S A S⁻¹ with S = diag(σ I, I), σ a
+//! power of two near ω_max, so the scaling itself is exact in floating point.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::model::system::StateSpace;
+
+/// Φ, Γ₀ and Γ₁ of one step size, stored side by side as G = [Φ | Γ₀ | Γ₁].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Discretisation {
+    /// Step size h [s].
+    pub h: f64,
+    /// G = [Φ | Γ₀ | Γ₁], 2n × (2n + 4).
+    pub g: DMatrix<f64>,
+}
+
+impl Discretisation {
+    /// Discretise `system` for step `h` (finite, > 0).
+    pub fn new(system: &StateSpace, h: f64) -> Self {
+        let nx = system.states();
+        let n = system.dof;
+        let nu = 2;
+        let size = nx + 2 * nu;
+        let omega = system.omega_max().max(1.0);
+        let sigma = 2f64.powi(omega.log2().round() as i32);
+        let scale = |i: usize| if i < n { sigma } else { 1.0 };
+        let mut z = DMatrix::zeros(size, size);
+        for i in 0..nx {
+            for j in 0..nx {
+                z[(i, j)] = system.a[(i, j)] * scale(i) / scale(j) * h;
+            }
+            for k in 0..nu {
+                z[(i, nx + k)] = system.b[(i, k)] * scale(i) * h;
+            }
+        }
+        for k in 0..nu {
+            z[(nx + k, nx + nu + k)] = h;
+        }
+        let e = z.exp();
+        let mut g = DMatrix::zeros(nx, nx + 2 * nu);
+        for i in 0..nx {
+            for j in 0..nx {
+                g[(i, j)] = e[(i, j)] * scale(j) / scale(i);
+            }
+            for k in 0..2 * nu {
+                g[(i, nx + k)] = e[(i, nx + k)] / scale(i);
+            }
+        }
+        // A e₀ = 0 exactly (the rotor angle does not load any spring), so Φ e₀ = e₀ exactly.
+        g.column_mut(0).fill(0.0);
+        g[(0, 0)] = 1.0;
+        Self { h, g }
+    }
+
+    /// x ← Φ x + Γ₀ u + Γ₁ u̇, with `z` = [x, u, u̇] and `out` receiving the new x.
+    pub fn apply(&self, z: &DVector<f64>, out: &mut DVector<f64>) {
+        out.gemv(1.0, &self.g, z, 0.0);
+    }
+}
+
+/// The discretisations of the few step sizes in use, most recent first, so that a repeated step
+/// size costs one matrix–vector product.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DiscretisationCache {
+    entries: Vec<Discretisation>,
+}
+
+/// Step sizes kept in a [`DiscretisationCache`].
+pub const CACHE_CAPACITY: usize = 4;
+
+impl DiscretisationCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self {
+            entries: Vec::with_capacity(CACHE_CAPACITY),
+        }
+    }
+
+    /// The discretisation for step `h`, computed on first use.
+    pub fn get(&mut self, system: &StateSpace, h: f64) -> &Discretisation {
+        if let Some(pos) = self
+            .entries
+            .iter()
+            .position(|d| d.h.to_bits() == h.to_bits())
+        {
+            if pos != 0 {
+                let d = self.entries.remove(pos);
+                self.entries.insert(0, d);
+            }
+        } else {
+            if self.entries.len() == CACHE_CAPACITY {
+                self.entries.pop();
+            }
+            self.entries.insert(0, Discretisation::new(system, h));
+        }
+        &self.entries[0]
+    }
+
+    /// Forget every cached step size.
+    pub fn clear(&mut self) {
+        self.entries.clear();
+    }
+
+    /// Number of cached step sizes.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether nothing is cached.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
