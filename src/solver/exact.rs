@@ -61,7 +61,34 @@ impl Discretisation {
 
     /// x ← Φ x + Γ₀ u + Γ₁ u̇, with `z` = [x, u, u̇] and `out` receiving the new x.
     pub fn apply(&self, z: &DVector<f64>, out: &mut DVector<f64>) {
-        out.gemv(1.0, &self.g, z, 0.0);
+        let (g, z, out) = (self.g.as_slice(), z.as_slice(), out.as_mut_slice());
+        // The two model sizes get loops of fixed length, which the compiler unrolls and vectorises.
+        match out.len() {
+            16 => apply_fixed::<16>(g, z, out),
+            4 => apply_fixed::<4>(g, z, out),
+            _ => apply_any(g, z, out),
+        }
+    }
+}
+
+/// out = G z for column-major G with R rows (R = out.len()).
+fn apply_fixed<const R: usize>(g: &[f64], z: &[f64], out: &mut [f64]) {
+    let mut acc = [0.0; R];
+    for (col, &zj) in g.chunks_exact(R).zip(z) {
+        for (a, &gij) in acc.iter_mut().zip(col) {
+            *a += gij * zj;
+        }
+    }
+    out.copy_from_slice(&acc);
+}
+
+/// out = G z for column-major G of any height.
+fn apply_any(g: &[f64], z: &[f64], out: &mut [f64]) {
+    out.fill(0.0);
+    for (col, &zj) in g.chunks_exact(out.len()).zip(z) {
+        for (o, &gij) in out.iter_mut().zip(col) {
+            *o += gij * zj;
+        }
     }
 }
 
