@@ -23,3 +23,6 @@ pub mod solver;
 pub use drivetrain::{Drivetrain, Error};
 pub use model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
 pub use model::system::{Output, Outputs};
+pub mod fmi2;
+
+fmi2_slave::export_fmi2!(crate::fmi2::GearboxFmu);

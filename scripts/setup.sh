@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Set up a fresh machine and build every FMU into target/fmu/. Safe to run again.
+#   - Debian packages: libclang (for fmi-sys' bindgen), valgrind (memory checks)
+#   - Python venv .venv with the pinned test requirements (fmpy, libcosimpy, pytest, ...)
+#   - cargo build of the workspace and the FMU archives by fmu-build
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+
+packages=()
+if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1 && ! ldconfig -p | grep -q 'libclang'; then
+  packages+=(libclang-dev)
+fi
+command -v valgrind >/dev/null 2>&1 || packages+=(valgrind)
+command -v python3 >/dev/null 2>&1 || packages+=(python3 python3-venv)
+if [ ${#packages[@]} -gt 0 ]; then
+  echo "setup: installing ${packages[*]}"
+  sudo_if_needed apt-get update -qq
+  sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${packages[@]}"
+fi
+
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv
+fi
+if ! .venv/bin/python -c 'import sys; sys.exit(0 if open(".venv/.requirements").read() == open("tests/python/requirements.txt").read() else 1)' 2>/dev/null; then
+  .venv/bin/pip install -q --disable-pip-version-check -r tests/python/requirements.txt
+  cp tests/python/requirements.txt .venv/.requirements
+fi
+
+cargo build --release --workspace --all-targets
+cargo run --release -p fmu-build
+echo "setup: FMUs in target/fmu/: $(ls target/fmu/*.fmu | xargs -n1 basename | tr '\n' ' ')"

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Run every check: formatting, lints, the Rust tests and the Python tests against the built FMUs.
+# Run scripts/setup.sh first (it builds target/fmu/*.fmu and the .venv).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== cargo fmt --check"
+cargo fmt --all -- --check
+echo "== cargo clippy"
+cargo clippy --workspace --all-targets --release -- -D warnings
+echo "== fmu-build (the FMUs under test are the current sources)"
+cargo run --release -q -p fmu-build
+echo "== cargo test"
+cargo test --workspace --release
+echo "== pytest"
+.venv/bin/python -m pytest tests/python -q

@@ -1,0 +1,422 @@
+//! `Gearbox.fmu`: the drive train as an FMI 2.0 Co-Simulation slave.
+//!
+//! [`table`] holds the variable table; [`GearboxFmu`] implements [`fmi2_slave::Model`] over
+//! [`crate::Drivetrain`]; the generic FMI layer (`fmi2-slave`) owns the C ABI, the state machine
+//! and every check that follows from the table.
+
+pub mod serial;
+pub mod table;
+
+use fmi2_slave::table::{DefaultExperiment, ModelInfo, Variable};
+use fmi2_slave::{Model, ModelError, ModelResult};
+
+use crate::model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
+use crate::model::system::Output;
+use crate::Drivetrain;
+use table::Var;
+
+/// Static description of `Gearbox.fmu`.
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "Gearbox",
+    model_identifier: "Gearbox",
+    description: "Torsional dynamics of a 1.5 MW wind-turbine drive train with a flexible sun-gear \
+                  shaft: one planetary and two parallel stages, full 8-DOF chain or two-mass model, \
+                  exact (matrix-exponential) or RK4 integration. Inputs Q1 (rotor torque) and Q2 \
+                  (generator torque); outputs the dynamic transmission error, sun-shaft torque and \
+                  acceleration, and the shaft speeds.",
+    author: "Gearbox developers",
+    version: env!("CARGO_PKG_VERSION"),
+    units: table::UNITS,
+    default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3 },
+    can_interpolate_inputs: true,
+    max_output_derivative_order: 1,
+    documentation_html: include_str!("documentation.html"),
+};
+
+/// The Gearbox FMU instance: the parameters and inputs set so far and, from initialization on,
+/// the running [`Drivetrain`].
+#[derive(Debug, Clone)]
+pub struct GearboxFmu {
+    pub(crate) params: Parameters,
+    pub(crate) k_s_from_geometry: bool,
+    pub(crate) geometry: SunShaftGeometry,
+    pub(crate) inputs: [f64; 2],
+    pub(crate) slopes: [f64; 2],
+    pub(crate) sim: Option<Drivetrain>,
+}
+
+fn param_error(e: ParameterError) -> ModelError {
+    ModelError::error(e.to_string())
+}
+
+fn sim_error(e: crate::Error) -> ModelError {
+    ModelError::error(e.to_string())
+}
+
+fn unknown(vr: u32, what: &str) -> ModelError {
+    ModelError::error(format!(
+        "value reference {vr} is not a {what} variable of Gearbox"
+    ))
+}
+
+impl GearboxFmu {
+    /// The parameters as they will be (or were) used, with the geometry switch applied.
+    pub fn parameters(&self) -> Parameters {
+        Parameters {
+            sun_shaft_geometry: self.k_s_from_geometry.then_some(self.geometry),
+            ..self.params
+        }
+    }
+
+    /// The running simulation, once initialized.
+    pub fn drivetrain(&self) -> Option<&Drivetrain> {
+        self.sim.as_ref()
+    }
+
+    /// The simulation now, or the one initialization would start (for values read in
+    /// initialization mode).
+    fn current(&self) -> ModelResult<std::borrow::Cow<'_, Drivetrain>> {
+        match &self.sim {
+            Some(sim) => Ok(std::borrow::Cow::Borrowed(sim)),
+            None => {
+                let mut sim =
+                    Drivetrain::with_inputs(self.parameters(), self.inputs).map_err(sim_error)?;
+                sim.set_input_slopes(self.slopes[0], self.slopes[1])
+                    .map_err(sim_error)?;
+                Ok(std::borrow::Cow::Owned(sim))
+            }
+        }
+    }
+
+    /// Check one new parameter value on its own (cross-parameter bounds such as z_ring > z_planet
+    /// are checked when initialization ends, so the order of setting does not matter).
+    fn check_alone(var: Var, apply: impl FnOnce(&mut GearboxFmu)) -> ModelResult<()> {
+        let mut probe = GearboxFmu::new();
+        probe.k_s_from_geometry = true;
+        apply(&mut probe);
+        match probe.parameters().validate() {
+            Err(e)
+                if table::VARIABLES
+                    .iter()
+                    .any(|v| v.name == e.name && Var::from_vr(v.value_reference) == Some(var)) =>
+            {
+                Err(param_error(e))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    fn set_real_param(&mut self, var: Var, value: f64) -> ModelResult<()> {
+        let field: fn(&mut GearboxFmu) -> &mut f64 = match var {
+            Var::Beta => |m| &mut m.params.beta,
+            Var::MPlanetary => |m| &mut m.params.m_planetary,
+            Var::M4 => |m| &mut m.params.m_4,
+            Var::M5 => |m| &mut m.params.m_5,
+            Var::JRotor => |m| &mut m.params.j_rotor,
+            Var::JCarrier => |m| &mut m.params.j_carrier,
+            Var::JPlanet => |m| &mut m.params.j_planet,
+            Var::JSun => |m| &mut m.params.j_sun,
+            Var::J4 => |m| &mut m.params.j_4,
+            Var::JInt => |m| &mut m.params.j_int,
+            Var::J5p => |m| &mut m.params.j_5p,
+            Var::JGen => |m| &mut m.params.j_gen,
+            Var::MPlanet => |m| &mut m.params.m_planet,
+            Var::KLss => |m| &mut m.params.k_lss,
+            Var::KS => |m| &mut m.params.k_s,
+            Var::KHss => |m| &mut m.params.k_hss,
+            Var::KSp => |m| &mut m.params.k_sp,
+            Var::KRp => |m| &mut m.params.k_rp,
+            Var::K4 => |m| &mut m.params.k_4,
+            Var::K5 => |m| &mut m.params.k_5,
+            Var::OmegaRotorStart => |m| &mut m.params.omega_rotor_start,
+            Var::G => |m| &mut m.geometry.shear_modulus,
+            Var::D => |m| &mut m.geometry.d,
+            Var::D1 => |m| &mut m.geometry.d1,
+            Var::D2 => |m| &mut m.geometry.d2,
+            Var::L1 => |m| &mut m.geometry.l1,
+            Var::L2 => |m| &mut m.geometry.l2,
+            _ => {
+                return Err(ModelError::error(format!(
+                    "{var:?} is not a settable Real parameter"
+                )))
+            }
+        };
+        Self::check_alone(var, |m| *field(m) = value)?;
+        *field(self) = value;
+        Ok(())
+    }
+
+    fn set_integer_param(&mut self, var: Var, value: i32) -> ModelResult<()> {
+        match var {
+            Var::Model => self.params.model = ModelKind::from_code(value).map_err(param_error)?,
+            Var::Solver => {
+                self.params.solver = SolverKind::from_code(value).map_err(param_error)?
+            }
+            _ => {
+                let field: fn(&mut GearboxFmu) -> &mut i32 = match var {
+                    Var::ZPlanet => |m| &mut m.params.z_planet,
+                    Var::ZRing => |m| &mut m.params.z_ring,
+                    Var::ZSun => |m| &mut m.params.z_sun,
+                    Var::Z4 => |m| &mut m.params.z_4,
+                    Var::Z4p => |m| &mut m.params.z_4p,
+                    Var::Z5 => |m| &mut m.params.z_5,
+                    Var::Z5p => |m| &mut m.params.z_5p,
+                    Var::NPlanets => |m| &mut m.params.n_planets,
+                    _ => {
+                        return Err(ModelError::error(format!(
+                            "{var:?} is not a settable Integer parameter"
+                        )))
+                    }
+                };
+                Self::check_alone(var, |m| *field(m) = value)?;
+                *field(self) = value;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Model for GearboxFmu {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn variables() -> &'static [Variable] {
+        table::VARIABLES
+    }
+
+    fn new() -> Self {
+        Self {
+            params: Parameters::default(),
+            k_s_from_geometry: false,
+            geometry: SunShaftGeometry::default(),
+            inputs: [0.0; 2],
+            slopes: [0.0; 2],
+            sim: None,
+        }
+    }
+
+    fn get_real(&self, vr: u32) -> ModelResult<f64> {
+        let var = Var::from_vr(vr).ok_or_else(|| unknown(vr, "Real"))?;
+        let p = &self.params;
+        let g = &self.geometry;
+        let output = |which: Output| -> ModelResult<f64> { Ok(self.current()?.output(which)) };
+        let frequency = |k: usize| -> ModelResult<f64> {
+            Ok(self
+                .current()?
+                .natural_frequencies_hz()
+                .get(k)
+                .copied()
+                .unwrap_or(0.0))
+        };
+        let ratios = || crate::model::geometry::Ratios::from_parameters(p);
+        Ok(match var {
+            Var::Q1 => self.sim.as_ref().map_or(self.inputs[0], |s| s.inputs()[0]),
+            Var::Q2 => self.sim.as_ref().map_or(self.inputs[1], |s| s.inputs()[1]),
+            Var::Delta => output(Output::Delta)?,
+            Var::DeltaSync => output(Output::DeltaSync)?,
+            Var::DeltaVib => output(Output::DeltaVib)?,
+            Var::M => output(Output::M)?,
+            Var::AlphaSun => output(Output::AlphaSun)?,
+            Var::OmegaRotor => output(Output::OmegaRotor)?,
+            Var::OmegaGen => output(Output::OmegaGen)?,
+            Var::Beta => p.beta,
+            Var::MPlanetary => p.m_planetary,
+            Var::M4 => p.m_4,
+            Var::M5 => p.m_5,
+            Var::JRotor => p.j_rotor,
+            Var::JCarrier => p.j_carrier,
+            Var::JPlanet => p.j_planet,
+            Var::JSun => p.j_sun,
+            Var::J4 => p.j_4,
+            Var::JInt => p.j_int,
+            Var::J5p => p.j_5p,
+            Var::JGen => p.j_gen,
+            Var::MPlanet => p.m_planet,
+            Var::KLss => p.k_lss,
+            Var::KS => p.k_s,
+            Var::KHss => p.k_hss,
+            Var::KSp => p.k_sp,
+            Var::KRp => p.k_rp,
+            Var::K4 => p.k_4,
+            Var::K5 => p.k_5,
+            Var::OmegaRotorStart => p.omega_rotor_start,
+            Var::G => g.shear_modulus,
+            Var::D => g.d,
+            Var::D1 => g.d1,
+            Var::D2 => g.d2,
+            Var::L1 => g.l1,
+            Var::L2 => g.l2,
+            Var::IP => ratios().i_p,
+            Var::I2 => ratios().i_2,
+            Var::I3 => ratios().i_3,
+            Var::N => ratios().n,
+            Var::KSEffective => self.parameters().sun_shaft_stiffness(),
+            Var::F1 => frequency(0)?,
+            Var::F2 => frequency(1)?,
+            Var::F3 => frequency(2)?,
+            Var::F4 => frequency(3)?,
+            Var::F5 => frequency(4)?,
+            Var::F6 => frequency(5)?,
+            Var::F7 => frequency(6)?,
+            Var::F8 => frequency(7)?,
+            _ => return Err(unknown(vr, "Real")),
+        })
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()> {
+        let var = Var::from_vr(vr).ok_or_else(|| unknown(vr, "Real"))?;
+        match var {
+            Var::Q1 | Var::Q2 => {
+                let i = if var == Var::Q1 { 0 } else { 1 };
+                if !value.is_finite() {
+                    return Err(ModelError::error(format!(
+                        "{} = {value} must be finite",
+                        ["Q1", "Q2"][i]
+                    )));
+                }
+                // A newly set input holds until a derivative for it is set again.
+                match &mut self.sim {
+                    Some(sim) => {
+                        let mut u = sim.inputs();
+                        let mut du = sim.input_slopes();
+                        u[i] = value;
+                        du[i] = 0.0;
+                        sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
+                        sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+                    }
+                    None => {
+                        self.inputs[i] = value;
+                        self.slopes[i] = 0.0;
+                    }
+                }
+                Ok(())
+            }
+            _ => self.set_real_param(var, value),
+        }
+    }
+
+    fn get_integer(&self, vr: u32) -> ModelResult<i32> {
+        let p = &self.params;
+        Ok(
+            match Var::from_vr(vr).ok_or_else(|| unknown(vr, "Integer"))? {
+                Var::Model => p.model as i32,
+                Var::Solver => p.solver as i32,
+                Var::ZPlanet => p.z_planet,
+                Var::ZRing => p.z_ring,
+                Var::ZSun => p.z_sun,
+                Var::Z4 => p.z_4,
+                Var::Z4p => p.z_4p,
+                Var::Z5 => p.z_5,
+                Var::Z5p => p.z_5p,
+                Var::NPlanets => p.n_planets,
+                _ => return Err(unknown(vr, "Integer")),
+            },
+        )
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult<()> {
+        let var = Var::from_vr(vr).ok_or_else(|| unknown(vr, "Integer"))?;
+        self.set_integer_param(var, value)
+    }
+
+    fn get_boolean(&self, vr: u32) -> ModelResult<bool> {
+        match Var::from_vr(vr).ok_or_else(|| unknown(vr, "Boolean"))? {
+            Var::Preload => Ok(self.params.preload),
+            Var::KSFromGeometry => Ok(self.k_s_from_geometry),
+            _ => Err(unknown(vr, "Boolean")),
+        }
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool) -> ModelResult<()> {
+        match Var::from_vr(vr).ok_or_else(|| unknown(vr, "Boolean"))? {
+            Var::Preload => self.params.preload = value,
+            Var::KSFromGeometry => self.k_s_from_geometry = value,
+            _ => return Err(unknown(vr, "Boolean")),
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self, start_time: f64) -> ModelResult<()> {
+        let mut sim = Drivetrain::with_inputs(self.parameters(), self.inputs).map_err(sim_error)?;
+        sim.set_input_slopes(self.slopes[0], self.slopes[1])
+            .map_err(sim_error)?;
+        sim.set_time(start_time);
+        self.sim = Some(sim);
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64) -> ModelResult<()> {
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or_else(|| ModelError::error("the model is not initialized"))?;
+        sim.step(h).map_err(sim_error)
+    }
+
+    fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> ModelResult<()> {
+        let i = match Var::from_vr(vr) {
+            Some(Var::Q1) => 0,
+            Some(Var::Q2) => 1,
+            _ => {
+                return Err(ModelError::error(format!(
+                    "value reference {vr} is not an input of Gearbox"
+                )))
+            }
+        };
+        if order != 1 {
+            return Err(ModelError::error(format!(
+                "der({}) of order {order}: only first-order input derivatives are supported",
+                ["Q1", "Q2"][i]
+            )));
+        }
+        if !value.is_finite() {
+            return Err(ModelError::error(format!(
+                "der({}) = {value} must be finite",
+                ["Q1", "Q2"][i]
+            )));
+        }
+        match &mut self.sim {
+            Some(sim) => {
+                let mut du = sim.input_slopes();
+                du[i] = value;
+                sim.set_input_slopes(du[0], du[1]).map_err(sim_error)
+            }
+            None => {
+                self.slopes[i] = value;
+                Ok(())
+            }
+        }
+    }
+
+    fn output_derivative(&self, vr: u32, order: i32) -> ModelResult<f64> {
+        let which = match Var::from_vr(vr) {
+            Some(Var::Delta) => Output::Delta,
+            Some(Var::DeltaSync) => Output::DeltaSync,
+            Some(Var::DeltaVib) => Output::DeltaVib,
+            Some(Var::M) => Output::M,
+            Some(Var::AlphaSun) => Output::AlphaSun,
+            Some(Var::OmegaRotor) => Output::OmegaRotor,
+            Some(Var::OmegaGen) => Output::OmegaGen,
+            _ => {
+                return Err(ModelError::error(format!(
+                    "value reference {vr} is not an output of Gearbox"
+                )))
+            }
+        };
+        if order != 1 {
+            return Err(ModelError::error(format!(
+                "output derivative of order {order}: only order 1 is provided"
+            )));
+        }
+        Ok(self.current()?.output_rate(which))
+    }
+
+    fn serialize(&self) -> Vec<u8> {
+        serial::encode(self)
+    }
+
+    fn deserialize(bytes: &[u8]) -> ModelResult<Self> {
+        serial::decode(bytes).map_err(|e| ModelError::error(format!("FMU state: {e}")))
+    }
+}

@@ -1,0 +1,217 @@
+//! The variable table of `Gearbox.fmu`: one row per variable, the single source of value
+//! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
+//! The names are the contract of `docs/interface.md`; value references never change once released.
+
+use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition, Variability, Variable};
+
+macro_rules! variable_table {
+    ($( $var:ident = $vr:literal, $name:literal, $kind:expr, $caus:ident, $varia:ident, $init:expr,
+        $desc:literal, [$($dep:ident),*] ; )*) => {
+        /// Every variable of the FMU, by name; the discriminant is the value reference.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        #[repr(u32)]
+        #[allow(non_camel_case_types)]
+        pub enum Var { $(
+            #[doc = $desc]
+            $var = $vr,
+        )* }
+
+        impl Var {
+            /// The variable with value reference `vr`.
+            pub fn from_vr(vr: u32) -> Option<Var> {
+                match vr { $( $vr => Some(Var::$var), )* _ => None }
+            }
+        }
+
+        /// The table, in the order of `<ModelVariables>`.
+        pub static VARIABLES: &[Variable] = &[ $( Variable {
+            name: $name,
+            value_reference: $vr,
+            kind: $kind,
+            causality: Causality::$caus,
+            variability: Variability::$varia,
+            initial: $init,
+            description: $desc,
+            depends_on: &[$(Var::$dep as u32),*],
+        }, )* ];
+    };
+}
+
+const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
+    Kind::Real {
+        start: Some(start),
+        unit: Some(unit),
+        min,
+        max,
+    }
+}
+const fn real_calc(unit: &'static str, min: Option<f64>) -> Kind {
+    Kind::Real {
+        start: None,
+        unit: Some(unit),
+        min,
+        max: None,
+    }
+}
+const fn ratio() -> Kind {
+    Kind::Real {
+        start: None,
+        unit: None,
+        min: Some(1.0),
+        max: None,
+    }
+}
+const fn int(start: i32, min: i32, max: Option<i32>) -> Kind {
+    Kind::Integer {
+        start: Some(start),
+        min: Some(min),
+        max,
+    }
+}
+const fn boolean(start: bool) -> Kind {
+    Kind::Boolean { start: Some(start) }
+}
+const POS: Option<f64> = Some(0.0);
+const CALC: Option<Initial> = Some(Initial::Calculated);
+
+variable_table! {
+    Q1 = 1, "Q1", real(0.0, "N.m", None, None), Input, Continuous, None,
+        "Aerodynamic torque on the rotor (main shaft), positive driving", [];
+    Q2 = 2, "Q2", real(0.0, "N.m", None, None), Input, Continuous, None,
+        "Generator electromagnetic torque on the high-speed shaft, positive braking", [];
+
+    Delta = 10, "delta", real_calc("rad", None), Output, Continuous, CALC,
+        "Dynamic transmission error theta_gen - N*theta_rotor at the generator shaft (eq. 19)", [];
+    DeltaSync = 11, "delta_sync", real_calc("rad", None), Output, Continuous, CALC,
+        "Quasi-static (synchronization) part of delta under the present inputs (eq. 23, corrected)", [Q1, Q2];
+    DeltaVib = 12, "delta_vib", real_calc("rad", None), Output, Continuous, CALC,
+        "Free-vibration part of delta, delta - delta_sync (eq. 23, corrected)", [Q1, Q2];
+    M = 13, "M", real_calc("N.m", None), Output, Continuous, CALC,
+        "Sun-shaft torque k_s*(theta_sun - theta_4), positive when carrying driving torque (eq. 24)", [];
+    AlphaSun = 14, "alpha_sun", real_calc("rad/s2", None), Output, Continuous, CALC,
+        "Angular acceleration of the sun gear", [Q1, Q2];
+    OmegaRotor = 15, "omega_rotor", real_calc("rad/s", None), Output, Continuous, CALC,
+        "Rotor speed, for a coupled rotor model", [];
+    OmegaGen = 16, "omega_gen", real_calc("rad/s", None), Output, Continuous, CALC,
+        "Generator-shaft speed, for a coupled generator model", [];
+
+    Model = 100, "model", int(2, 1, Some(2)), Parameter, Fixed, None,
+        "Model: 1 = two-mass reduced model (paper section 4), 2 = full 8-DOF chain (paper section 3)", [];
+    Solver = 101, "solver", int(1, 1, Some(2)), Parameter, Fixed, None,
+        "Integrator: 1 = exact (matrix exponential), 2 = RK4 with stable sub-steps (the paper's method)", [];
+    Beta = 102, "beta", real(0.0, "s", Some(0.0), None), Parameter, Fixed, None,
+        "Stiffness-proportional damping coefficient, C = beta*K", [];
+    ZPlanet = 110, "z_planet", int(43, 1, None), Parameter, Fixed, None, "Planet teeth (Table 1, gear 2)", [];
+    ZRing = 111, "z_ring", int(111, 1, None), Parameter, Fixed, None,
+        "Ring teeth (Table 1, gear 2'); must exceed z_planet", [];
+    ZSun = 112, "z_sun", int(23, 1, None), Parameter, Fixed, None, "Sun teeth (Table 1, gear 3)", [];
+    Z4 = 113, "z_4", int(99, 1, None), Parameter, Fixed, None, "Stage-2 wheel teeth (Table 1, gear 4)", [];
+    Z4p = 114, "z_4p", int(23, 1, None), Parameter, Fixed, None, "Stage-2 pinion teeth (Table 1, gear 4')", [];
+    Z5 = 115, "z_5", int(104, 1, None), Parameter, Fixed, None, "Stage-3 wheel teeth (Table 1, gear 5)", [];
+    Z5p = 116, "z_5p", int(27, 1, None), Parameter, Fixed, None, "Stage-3 pinion teeth (Table 1, gear 5')", [];
+    NPlanets = 117, "n_planets", int(3, 1, None), Parameter, Fixed, None, "Number of planets", [];
+    MPlanetary = 120, "m_planetary", real(0.012, "m", POS, None), Parameter, Fixed, None,
+        "Module of the planetary stage (Table 1)", [];
+    M4 = 121, "m_4", real(0.010, "m", POS, None), Parameter, Fixed, None, "Module of stage 2 (Table 1)", [];
+    M5 = 122, "m_5", real(0.006, "m", POS, None), Parameter, Fixed, None, "Module of stage 3 (Table 1)", [];
+    JRotor = 130, "J_rotor", real(2.95e6, "kg.m2", POS, None), Parameter, Fixed, None,
+        "Rotor inertia with hub and main shaft (NREL WindPACT 1.5 MW)", [];
+    JCarrier = 131, "J_carrier", real(255.134, "kg.m2", POS, None), Parameter, Fixed, None,
+        "Planet-carrier inertia (without the orbiting planets)", [];
+    JPlanet = 132, "J_planet", real(14.5177, "kg.m2", POS, None), Parameter, Fixed, None,
+        "Inertia of one planet about its own axis", [];
+    JSun = 133, "J_sun", real(1.31849, "kg.m2", POS, None), Parameter, Fixed, None, "Sun-gear inertia", [];
+    J4 = 134, "J_4", real(185.076, "kg.m2", POS, None), Parameter, Fixed, None,
+        "Stage-2 wheel inertia (far end of the sun shaft)", [];
+    JInt = 135, "J_int", real(19.2558, "kg.m2", POS, None), Parameter, Fixed, None,
+        "Intermediate-shaft inertia (pinion 4' with wheel 5)", [];
+    J5p = 136, "J_5p", real(0.326009, "kg.m2", POS, None), Parameter, Fixed, None,
+        "High-speed pinion 5' inertia", [];
+    JGen = 137, "J_gen", real(56.0, "kg.m2", POS, None), Parameter, Fixed, None,
+        "Generator rotor inertia (NREL WindPACT 1.5 MW)", [];
+    MPlanet = 138, "m_planet", real(326.005, "kg", POS, None), Parameter, Fixed, None,
+        "Mass of one planet (orbits on the carrier arm)", [];
+    KLss = 140, "k_lss", real(2.04666e9, "N.m/rad", POS, None), Parameter, Fixed, None,
+        "Low-speed shaft stiffness, rotor to carrier", [];
+    KS = 141, "k_s", real(1.1e9, "N.m/rad", POS, None), Parameter, Fixed, None,
+        "Sun-shaft stiffness (the paper's k_s1); ignored when k_s_from_geometry", [];
+    KHss = 142, "k_hss", real(2.0e6, "N.m/rad", POS, None), Parameter, Fixed, None,
+        "High-speed shaft / coupling stiffness, pinion 5' to generator", [];
+    KSp = 143, "k_sp", real(5.33529e9, "N/m", POS, None), Parameter, Fixed, None,
+        "Sun-planet mesh stiffness, per mesh, along the line of action", [];
+    KRp = 144, "k_rp", real(5.33529e9, "N/m", POS, None), Parameter, Fixed, None,
+        "Ring-planet mesh stiffness, per mesh, along the line of action", [];
+    K4 = 145, "k_4", real(4.44607e9, "N/m", POS, None), Parameter, Fixed, None,
+        "Stage-2 mesh stiffness along the line of action", [];
+    K5 = 146, "k_5", real(2.84549e9, "N/m", POS, None), Parameter, Fixed, None,
+        "Stage-3 mesh stiffness along the line of action", [];
+    OmegaRotorStart = 150, "omega_rotor_start", real(0.0, "rad/s", None, None), Parameter, Fixed, None,
+        "Initial rotor speed; every shaft starts at its rigid kinematic speed", [];
+    Preload = 151, "preload", boolean(false), Parameter, Fixed, None,
+        "Start from the quasi-static deflection under the inputs set before initialization ends", [];
+    KSFromGeometry = 160, "k_s_from_geometry", boolean(false), Parameter, Fixed, None,
+        "Compute the sun-shaft stiffness from G, D, D1, D2, l1, l2 (eq. 2) instead of k_s", [];
+    G = 161, "G", real(80e9, "Pa", POS, None), Parameter, Fixed, None, "Shear modulus of the sun shaft", [];
+    D = 162, "D", real(0.10, "m", POS, None), Parameter, Fixed, None, "Bore (inner diameter) of the sun shaft", [];
+    D1 = 163, "D1", real(0.35, "m", POS, None), Parameter, Fixed, None,
+        "Outer diameter of sun-shaft segment 1; must exceed D", [];
+    D2 = 164, "D2", real(0.40, "m", POS, None), Parameter, Fixed, None,
+        "Outer diameter of sun-shaft segment 2; must exceed D", [];
+    L1 = 165, "l1", real(0.08, "m", POS, None), Parameter, Fixed, None, "Length of sun-shaft segment 1", [];
+    L2 = 166, "l2", real(0.06, "m", POS, None), Parameter, Fixed, None, "Length of sun-shaft segment 2", [];
+
+    IP = 200, "i_p", ratio(), CalculatedParameter, Fixed, CALC,
+        "Planetary ratio 1 + z_ring/z_sun, carrier to sun (eq. 10)", [];
+    I2 = 201, "i_2", ratio(), CalculatedParameter, Fixed, CALC, "Stage-2 ratio z_4/z_4p (eq. 11)", [];
+    I3 = 202, "i_3", ratio(), CalculatedParameter, Fixed, CALC, "Stage-3 ratio z_5/z_5p (eq. 11)", [];
+    N = 203, "N", ratio(), CalculatedParameter, Fixed, CALC, "Total ratio i_p*i_2*i_3, rotor to generator", [];
+    KSEffective = 204, "k_s_effective", real_calc("N.m/rad", POS), CalculatedParameter, Fixed, CALC,
+        "Sun-shaft stiffness in use: k_s, or eq. 2 of the geometry when k_s_from_geometry", [];
+    F1 = 210, "f[1]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 1 (eq. 25): the rigid-body mode, 0", [];
+    F2 = 211, "f[2]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 2 (eq. 25); the sun-shaft mode of the two-mass model", [];
+    F3 = 212, "f[3]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 3 (eq. 25); 0 for the two-mass model", [];
+    F4 = 213, "f[4]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 4 (eq. 25); 0 for the two-mass model", [];
+    F5 = 214, "f[5]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 5 (eq. 25); 0 for the two-mass model", [];
+    F6 = 215, "f[6]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 6 (eq. 25); 0 for the two-mass model", [];
+    F7 = 216, "f[7]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 7 (eq. 25); 0 for the two-mass model", [];
+    F8 = 217, "f[8]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+        "Natural frequency 8 (eq. 25); 0 for the two-mass model", [];
+}
+
+macro_rules! unit {
+    ($name:literal, kg = $kg:expr, m = $m:expr, s = $s:expr, rad = $rad:expr) => {
+        UnitDefinition {
+            name: $name,
+            kg: $kg,
+            m: $m,
+            s: $s,
+            a: 0,
+            k: 0,
+            rad: $rad,
+            factor: 1.0,
+        }
+    };
+}
+
+/// The units the table uses, with their SI base-unit exponents.
+pub static UNITS: &[UnitDefinition] = &[
+    unit!("N.m", kg = 1, m = 2, s = -2, rad = 0),
+    unit!("rad", kg = 0, m = 0, s = 0, rad = 1),
+    unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1),
+    unit!("rad/s2", kg = 0, m = 0, s = -2, rad = 1),
+    unit!("s", kg = 0, m = 0, s = 1, rad = 0),
+    unit!("m", kg = 0, m = 1, s = 0, rad = 0),
+    unit!("kg", kg = 1, m = 0, s = 0, rad = 0),
+    unit!("kg.m2", kg = 1, m = 2, s = 0, rad = 0),
+    unit!("N.m/rad", kg = 1, m = 2, s = -2, rad = -1),
+    unit!("N/m", kg = 1, m = 0, s = -2, rad = 0),
+    unit!("Pa", kg = 1, m = -1, s = -2, rad = 0),
+    unit!("Hz", kg = 0, m = 0, s = -1, rad = 0),
+];
