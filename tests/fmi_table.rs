@@ -195,3 +195,31 @@ fn serialization_round_trips_bit_for_bit() {
     longer.push(0);
     assert!(GearboxFmu::deserialize(&longer).is_err());
 }
+
+#[test]
+fn readme_variable_table_is_the_generated_one() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/README.md");
+    let readme = std::fs::read_to_string(path).unwrap();
+    let (start, end) = ("<!-- variables:start -->\n", "<!-- variables:end -->");
+    let a = readme
+        .find(start)
+        .expect("README has the variables:start marker")
+        + start.len();
+    let b = readme
+        .find(end)
+        .expect("README has the variables:end marker");
+    let generated = gearbox::fmi2::table::markdown();
+    if std::env::var_os("UPDATE_README").is_some() {
+        std::fs::write(
+            path,
+            format!("{}{}{}", &readme[..a], generated, &readme[b..]),
+        )
+        .unwrap();
+        return;
+    }
+    assert_eq!(
+        &readme[a..b],
+        generated,
+        "README's variable table drifted: run UPDATE_README=1 cargo test --test fmi_table"
+    );
+}

@@ -215,3 +215,35 @@ pub static UNITS: &[UnitDefinition] = &[
     unit!("Pa", kg = 1, m = -1, s = -2, rad = 0),
     unit!("Hz", kg = 0, m = 0, s = -1, rad = 0),
 ];
+
+/// The variable table as a Markdown table (name, causality, type, start, unit, description), for
+/// the README; a test keeps the README's copy equal to it.
+pub fn markdown() -> String {
+    use std::fmt::Write;
+    let mut out = String::from(
+        "| name | causality | type | start | unit | description |\n|---|---|---|---|---|---|\n",
+    );
+    for v in VARIABLES {
+        let (ty, start, unit) = match v.kind {
+            Kind::Real { start, unit, .. } => ("Real", start.map(|s| format!("{s}")), unit),
+            Kind::Integer { start, .. } => ("Integer", start.map(|s| s.to_string()), None),
+            Kind::Boolean { start } => ("Boolean", start.map(|s| s.to_string()), None),
+        };
+        let causality = match v.causality {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        };
+        let _ = writeln!(
+            out,
+            "| `{}` | {causality} | {ty} | {} | {} | {} |",
+            v.name,
+            start.unwrap_or_else(|| "–".into()),
+            unit.unwrap_or("–"),
+            v.description
+        );
+    }
+    out
+}
