@@ -1,0 +1,782 @@
+//! The C ABI: generic functions behind the `extern "C"` exports of [`crate::export_fmi2!`].
+//!
+//! Every function here takes the raw arguments of its FMI 2.0 namesake, checks them and calls
+//! the safe [`Instance`] method. The boundary concerns are each written once:
+//! - [`guard`]: `catch_unwind`; a panic becomes `fmi2Error` (the instance goes to state
+//!   `Error`) with a log message, or NULL from `fmi2Instantiate`;
+//! - [`with_instance`]: NULL component check, state mask check, status and log of the error;
+//! - [`slice`], [`slice_mut`], [`out_ref`], [`c_str`]: pointer checks, where a NULL array is
+//!   accepted only for length 0.
+//!
+//! This module is the only place with `unsafe` code.
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+pub use fmi_sys::fmi2 as sys;
+use sys::{
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2FMUstate,
+    fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
+};
+
+use crate::guid::guid;
+use crate::instance::{FmiError, FmiResult, Func, Instance, LogSink, Snapshot, Status, StatusKind};
+use crate::logging::{escape, Category};
+use crate::Model;
+
+/// The `fmi2Status` value of a [`Status`].
+pub fn c_status(s: Status) -> fmi2Status {
+    match s {
+        Status::Ok => sys::fmi2Status_fmi2OK,
+        Status::Warning => sys::fmi2Status_fmi2Warning,
+        Status::Discard => sys::fmi2Status_fmi2Discard,
+        Status::Error => sys::fmi2Status_fmi2Error,
+        Status::Fatal => sys::fmi2Status_fmi2Fatal,
+    }
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".to_string()
+    }
+}
+
+/// Run `f`, turning a panic into `Err(message)`.
+pub fn guard<R>(f: impl FnOnce() -> R) -> Result<R, String> {
+    catch_unwind(AssertUnwindSafe(f)).map_err(|p| panic_message(&*p))
+}
+
+/// The instance behind a component pointer, `None` for NULL.
+///
+/// # Safety
+/// `c` is NULL or a pointer returned by [`instantiate::<M>`] and not yet freed, and no other
+/// call on the same instance runs concurrently (the standard forbids it).
+unsafe fn instance_mut<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+    // SAFETY: by the contract above, a non-NULL `c` is the `Box<Instance<M>>` leaked by
+    // `instantiate`, alive and not aliased for the duration of this call.
+    unsafe { c.cast::<Instance<M>>().as_mut() }
+}
+
+/// The boundary of every function that acts on an instance: NULL component → `fmi2Error`
+/// (there is no logger to tell); state mask; `body`; any error is logged once with the
+/// function's name; a panic puts the instance in state `Error`.
+///
+/// # Safety
+/// As for [`instance_mut`].
+pub unsafe fn with_instance<M: Model>(
+    c: fmi2Component,
+    func: Func,
+    body: impl FnOnce(&mut Instance<M>) -> FmiResult,
+) -> fmi2Status {
+    // SAFETY: forwarded contract of this function.
+    let Some(inst) = (unsafe { instance_mut::<M>(c) }) else {
+        return sys::fmi2Status_fmi2Error;
+    };
+    let result = guard(|| {
+        inst.log_call(|| format!("{} called in state {:?}", func.name(), inst.state()));
+        inst.check_state(func)?;
+        body(inst)
+    });
+    let result = match result {
+        Ok(r) => r,
+        Err(panic) => {
+            inst.poison();
+            Err(FmiError::error(format!(
+                "internal error (panic): {panic}; the instance is now in state Error"
+            )))
+        }
+    };
+    match result {
+        Ok(()) => sys::fmi2Status_fmi2OK,
+        Err(e) => {
+            // A logger that panics cannot unwind out of here; the status is returned anyway.
+            let _ = guard(|| inst.log_error(func, &e));
+            c_status(e.status)
+        }
+    }
+}
+
+/// A read-only slice from a C array of `n` elements; NULL is accepted only when `n == 0`.
+///
+/// # Safety
+/// A non-NULL `p` points to `n` initialized elements valid for the returned lifetime.
+pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    check_array(p, n, what)?;
+    // SAFETY: non-NULL, aligned, size fits isize (checked above); the caller guarantees `n`
+    // initialized elements.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// A writable slice from a C array of `n` elements; NULL is accepted only when `n == 0`.
+///
+/// # Safety
+/// A non-NULL `p` points to `n` writable elements, not aliased elsewhere during the call.
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    check_array(p, n, what)?;
+    // SAFETY: non-NULL, aligned, size fits isize (checked above); the caller guarantees `n`
+    // writable, unaliased elements (FMI output arrays are initialized memory of the importer).
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult {
+    if p.is_null() {
+        return Err(FmiError::error(format!(
+            "{what} is NULL but its length is {n}"
+        )));
+    }
+    if (p as usize) % std::mem::align_of::<T>() != 0 {
+        return Err(FmiError::error(format!("{what} = {p:p} is not aligned")));
+    }
+    if n.checked_mul(std::mem::size_of::<T>())
+        .map_or(true, |b| b > isize::MAX as usize)
+    {
+        return Err(FmiError::error(format!("{what}: length {n} is too large")));
+    }
+    Ok(())
+}
+
+/// A reference to a single output value; NULL is an error.
+///
+/// # Safety
+/// A non-NULL `p` points to a writable, aligned `T`.
+pub unsafe fn out_ref<'a, T>(p: *mut T, what: &str) -> FmiResult<&'a mut T> {
+    check_array(p, 1, what)?;
+    // SAFETY: non-NULL and aligned (checked); the caller guarantees it is writable.
+    Ok(unsafe { &mut *p })
+}
+
+/// A UTF-8 string from a NUL-terminated C string; NULL or invalid UTF-8 is an error.
+///
+/// # Safety
+/// A non-NULL `p` points to a NUL-terminated string valid for the returned lifetime.
+pub unsafe fn c_str<'a>(p: *const c_char, what: &str) -> FmiResult<&'a str> {
+    if p.is_null() {
+        return Err(FmiError::error(format!("{what} is NULL")));
+    }
+    // SAFETY: non-NULL; the caller guarantees NUL termination and lifetime.
+    let s = unsafe { CStr::from_ptr(p) };
+    s.to_str()
+        .map_err(|_| FmiError::error(format!("{what} is not valid UTF-8")))
+}
+
+/// The importer's `componentEnvironment`, only ever passed back to the importer's logger.
+#[derive(Clone, Copy)]
+struct Environment(*mut c_void);
+
+// SAFETY: the pointer is never dereferenced here, only handed back to the importer's logger,
+// which the standard lets the importer call from whichever thread it calls the FMU on.
+unsafe impl Send for Environment {}
+
+impl Environment {
+    fn get(self) -> *mut c_void {
+        self.0
+    }
+}
+
+/// A [`LogSink`] that calls the importer's logger with its `componentEnvironment`, the instance
+/// name and a non-NULL category; a NULL logger makes every message a no-op.
+fn importer_sink(logger: fmi2CallbackLogger, env: *mut c_void, instance_name: CString) -> LogSink {
+    let env = Environment(env);
+    Box::new(move |status: Status, category: Category, message: &str| {
+        let Some(log) = logger else { return };
+        let msg = CString::new(escape(message)).unwrap_or_default();
+        let cat = CString::new(category.name()).unwrap_or_default();
+        // SAFETY: `log` is the importer's non-NULL logger; all strings are NUL-terminated and
+        // outlive the call; the message has no printf conversions left (`%` is escaped), so the
+        // variadic part is empty.
+        unsafe {
+            log(
+                env.get(),
+                instance_name.as_ptr(),
+                c_status(status),
+                cat.as_ptr(),
+                msg.as_ptr(),
+            )
+        }
+    })
+}
+
+/// `fmi2GetTypesPlatform`: `"default"`.
+pub fn get_types_platform() -> *const c_char {
+    sys::fmi2TypesPlatform.as_ptr().cast()
+}
+
+/// `fmi2GetVersion`: `"2.0"`.
+pub fn get_version() -> *const c_char {
+    sys::fmi2Version.as_ptr().cast()
+}
+
+/// `fmi2Instantiate`: NULL (with a log message when a logger is given) unless `fmu_type` is
+/// `fmi2CoSimulation`, `guid` equals [`guid::<M>()`] and `instance_name` is a string.
+/// `allocateMemory` and `freeMemory` are never used and may be NULL.
+///
+/// # Safety
+/// `functions` is NULL or points to a valid `fmi2CallbackFunctions`; the string arguments are
+/// NULL or NUL-terminated.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    _resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    // SAFETY: `functions` is NULL or valid (contract).
+    let Some(functions) = (unsafe { functions.as_ref() }) else {
+        return std::ptr::null_mut();
+    };
+    let (logger, env) = (functions.logger, functions.componentEnvironment);
+    // SAFETY: NULL or NUL-terminated (contract).
+    let name = unsafe { c_str(instance_name, "instanceName") };
+    let display_name = *name.as_ref().unwrap_or(&"");
+    let sink = || importer_sink(logger, env, CString::new(display_name).unwrap_or_default());
+    let fail = |msg: &str| -> fmi2Component {
+        let log = sink();
+        let _ = guard(|| {
+            log(
+                Status::Error,
+                Category::Error,
+                &format!("fmi2Instantiate: {msg}"),
+            )
+        });
+        std::ptr::null_mut()
+    };
+    if let Err(e) = &name {
+        return fail(&e.message);
+    }
+    if fmu_type != sys::fmi2Type_fmi2CoSimulation {
+        return fail(&format!(
+            "fmuType = {fmu_type} is not supported: this FMU implements Co-Simulation only (fmi2CoSimulation = {})",
+            sys::fmi2Type_fmi2CoSimulation
+        ));
+    }
+    // SAFETY: NULL or NUL-terminated (contract).
+    let their_guid = match unsafe { c_str(fmu_guid, "fmuGUID") } {
+        Ok(g) => g,
+        Err(e) => return fail(&e.message),
+    };
+    let built = guard(|| {
+        let ours = guid::<M>();
+        if their_guid != ours {
+            return Err(format!(
+                "GUID mismatch: the importer passed {their_guid}, this binary has {ours} (modelDescription.xml and binary do not belong together)"
+            ));
+        }
+        let inst = Instance::<M>::new(sink(), logging_on != 0);
+        inst.log_call(|| "fmi2Instantiate: instance created".to_string());
+        Ok(Box::new(inst))
+    });
+    match built {
+        Ok(Ok(b)) => Box::into_raw(b).cast(),
+        Ok(Err(msg)) => fail(&msg),
+        Err(panic) => fail(&format!("internal error (panic): {panic}")),
+    }
+}
+
+/// `fmi2FreeInstance`: drops the instance and its FMU states; NULL is ignored.
+///
+/// # Safety
+/// As for [`with_instance`]; `c` is not used afterwards.
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    // SAFETY: `c` is the pointer leaked by `instantiate::<M>` (contract), freed exactly once here.
+    let b = unsafe { Box::from_raw(c.cast::<Instance<M>>()) };
+    b.log_call(|| "fmi2FreeInstance".to_string());
+    let _ = guard(move || drop(b));
+}
+
+/// `fmi2SetDebugLogging`.
+///
+/// # Safety
+/// As for [`with_instance`]; `categories` points to `n` C strings when `n > 0`.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SetDebugLogging, |inst| {
+            let ptrs = slice(categories, n, "categories")?;
+            let names = ptrs
+                .iter()
+                .map(|&p| c_str(p, "category"))
+                .collect::<FmiResult<Vec<_>>>()?;
+            inst.set_debug_logging(logging_on != 0, &names)
+        })
+    }
+}
+
+/// `fmi2SetupExperiment`.
+///
+/// # Safety
+/// As for [`with_instance`].
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SetupExperiment, |inst| {
+            inst.setup_experiment(
+                (tolerance_defined != 0).then_some(tolerance),
+                start_time,
+                (stop_time_defined != 0).then_some(stop_time),
+            )
+        })
+    }
+}
+
+/// A function of the form `fn(c) -> fmi2Status` delegating to one instance method.
+macro_rules! simple {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $method:ident) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As for [`with_instance`].
+        pub unsafe fn $name<M: Model>(c: fmi2Component) -> fmi2Status {
+            // SAFETY: contract of this function.
+            unsafe { with_instance::<M>(c, Func::$func, |inst| inst.$method()) }
+        }
+    };
+}
+
+simple!(
+    /// `fmi2EnterInitializationMode`.
+    enter_initialization_mode, EnterInitializationMode, enter_initialization_mode
+);
+simple!(
+    /// `fmi2ExitInitializationMode`.
+    exit_initialization_mode, ExitInitializationMode, exit_initialization_mode
+);
+simple!(
+    /// `fmi2Terminate`.
+    terminate, Terminate, terminate
+);
+simple!(
+    /// `fmi2Reset`.
+    reset, Reset, reset
+);
+
+/// `fmi2CancelStep`: steps are synchronous, so there is never a step to cancel (`fmi2Error`).
+///
+/// # Safety
+/// As for [`with_instance`].
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe { with_instance::<M>(c, Func::CancelStep, |_| Ok(())) }
+}
+
+/// A getter `fn(c, vr, nvr, value)` delegating to one instance method.
+macro_rules! getter {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $method:ident, $t:ty) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As for [`with_instance`]; `vr` and `value` point to `nvr` elements when `nvr > 0`.
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $t,
+        ) -> fmi2Status {
+            // SAFETY: contract of this function.
+            unsafe {
+                with_instance::<M>(c, Func::$func, |inst| {
+                    let vrs = slice(vr, nvr, "vr")?;
+                    let out = slice_mut(value, nvr, "value")?;
+                    inst.$method(vrs, out)
+                })
+            }
+        }
+    };
+}
+
+/// A setter `fn(c, vr, nvr, value)` delegating to one instance method.
+macro_rules! setter {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $method:ident, $t:ty) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As for [`with_instance`]; `vr` and `value` point to `nvr` elements when `nvr > 0`.
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $t,
+        ) -> fmi2Status {
+            // SAFETY: contract of this function.
+            unsafe {
+                with_instance::<M>(c, Func::$func, |inst| {
+                    let vrs = slice(vr, nvr, "vr")?;
+                    let vals = slice(value, nvr, "value")?;
+                    inst.$method(vrs, vals)
+                })
+            }
+        }
+    };
+}
+
+getter!(
+    /// `fmi2GetReal`.
+    get_real, GetReal, get_real, fmi2Real
+);
+getter!(
+    /// `fmi2GetInteger`.
+    get_integer, GetInteger, get_integer, fmi2Integer
+);
+getter!(
+    /// `fmi2GetBoolean`.
+    get_boolean, GetBoolean, get_boolean, fmi2Boolean
+);
+setter!(
+    /// `fmi2SetReal`.
+    set_real, SetReal, set_real, fmi2Real
+);
+setter!(
+    /// `fmi2SetInteger`.
+    set_integer, SetInteger, set_integer, fmi2Integer
+);
+setter!(
+    /// `fmi2SetBoolean`: nonzero is true.
+    set_boolean, SetBoolean, set_boolean, fmi2Boolean
+);
+
+/// `fmi2GetString`: there are no String variables; `nvr = 0` is OK, anything else an
+/// unknown value reference.
+///
+/// # Safety
+/// As for [`with_instance`]; `vr` and `value` point to `nvr` elements when `nvr > 0`.
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::GetString, |inst| {
+            let vrs = slice(vr, nvr, "vr")?;
+            slice_mut(value, nvr, "value")?;
+            inst.check_string_vrs(vrs)
+        })
+    }
+}
+
+/// `fmi2SetString`: as [`get_string`].
+///
+/// # Safety
+/// As for [`with_instance`]; `vr` and `value` point to `nvr` elements when `nvr > 0`.
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SetString, |inst| {
+            let vrs = slice(vr, nvr, "vr")?;
+            slice(value, nvr, "value")?;
+            inst.check_string_vrs(vrs)
+        })
+    }
+}
+
+/// `fmi2GetFMUstate`: a NULL `*state` gets a new snapshot; a `*state` of this instance is
+/// overwritten with the current state; any other pointer is rejected.
+///
+/// # Safety
+/// As for [`with_instance`]; `state` points to a writable `fmi2FMUstate`.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::GetFMUstate, |inst| {
+            let out = out_ref(state, "FMUstate")?;
+            let snapshot = inst.snapshot();
+            if out.is_null() {
+                *out = inst.register(snapshot).cast();
+                Ok(())
+            } else {
+                inst.overwrite(*out as usize, snapshot)
+            }
+        })
+    }
+}
+
+/// `fmi2SetFMUstate`: only pointers from this instance's registry are accepted; they are
+/// compared by address, never dereferenced otherwise.
+///
+/// # Safety
+/// As for [`with_instance`].
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SetFMUstate, |inst| {
+            if state.is_null() {
+                return Err(FmiError::error("FMUstate is NULL"));
+            }
+            inst.restore(state as usize)
+        })
+    }
+}
+
+/// `fmi2FreeFMUstate`: frees a state of this instance and sets `*state` to NULL; a NULL
+/// `*state` is a no-op.
+///
+/// # Safety
+/// As for [`with_instance`]; `state` points to a writable `fmi2FMUstate`.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::FreeFMUstate, |inst| {
+            let s = out_ref(state, "FMUstate")?;
+            if s.is_null() {
+                return Ok(());
+            }
+            inst.free_snapshot(*s as usize)?;
+            *s = std::ptr::null_mut();
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// As for [`with_instance`]; `size` points to a writable `size_t`.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SerializedFMUstateSize, |inst| {
+            let out = out_ref(size, "size")?;
+            *out = inst.serialize_snapshot(state as usize)?.len();
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2SerializeFMUstate`: `size` must be the value of `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// As for [`with_instance`]; `bytes` points to `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SerializeFMUstate, |inst| {
+            let data = inst.serialize_snapshot(state as usize)?;
+            if size != data.len() {
+                return Err(FmiError::error(format!(
+                    "size = {size} but the serialized FMU state has {} bytes (fmi2SerializedFMUstateSize)",
+                    data.len()
+                )));
+            }
+            slice_mut(bytes.cast::<u8>(), size, "serializedState")?.copy_from_slice(&data);
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`: a NULL `*state` gets a new snapshot, a state of this instance is
+/// overwritten; malformed bytes are rejected with a message.
+///
+/// # Safety
+/// As for [`with_instance`]; `bytes` points to `size` bytes; `state` to a writable
+/// `fmi2FMUstate`.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::DeSerializeFMUstate, |inst| {
+            let data = slice(bytes.cast::<u8>(), size, "serializedState")?;
+            let out = out_ref(state, "FMUstate")?;
+            let snapshot: Snapshot<M> = inst.deserialize_snapshot(data)?;
+            if out.is_null() {
+                *out = inst.register(snapshot).cast();
+                Ok(())
+            } else {
+                inst.overwrite(*out as usize, snapshot)
+            }
+        })
+    }
+}
+
+/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative = false`).
+///
+/// # Safety
+/// As for [`with_instance`].
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: fmi2Component,
+    _unknown: *const fmi2ValueReference,
+    _n_unknown: usize,
+    _known: *const fmi2ValueReference,
+    _n_known: usize,
+    _dv_known: *const fmi2Real,
+    _dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::GetDirectionalDerivative, |_| {
+            Err(FmiError::error(
+                "directional derivatives are not provided (providesDirectionalDerivative=false)",
+            ))
+        })
+    }
+}
+
+/// `fmi2SetRealInputDerivatives`.
+///
+/// # Safety
+/// As for [`with_instance`]; `vr`, `order` and `value` point to `nvr` elements when `nvr > 0`.
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SetRealInputDerivatives, |inst| {
+            inst.set_real_input_derivatives(
+                slice(vr, nvr, "vr")?,
+                slice(order, nvr, "order")?,
+                slice(value, nvr, "value")?,
+            )
+        })
+    }
+}
+
+/// `fmi2GetRealOutputDerivatives`.
+///
+/// # Safety
+/// As for [`with_instance`]; `vr`, `order` and `value` point to `nvr` elements when `nvr > 0`.
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::GetRealOutputDerivatives, |inst| {
+            inst.get_real_output_derivatives(
+                slice(vr, nvr, "vr")?,
+                slice(order, nvr, "order")?,
+                slice_mut(value, nvr, "value")?,
+            )
+        })
+    }
+}
+
+/// `fmi2DoStep` (synchronous; `noSetFMUStatePriorToCurrentPoint` is not used).
+///
+/// # Safety
+/// As for [`with_instance`].
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::DoStep, |inst| {
+            inst.log_call(|| {
+                format!(
+                    "fmi2DoStep(currentCommunicationPoint={current_communication_point:e}, communicationStepSize={communication_step_size:e})"
+                )
+            });
+            inst.do_step(current_communication_point, communication_step_size)
+        })
+    }
+}
+
+/// A status getter `fn(c, kind, value)`: the answer is written only with `fmi2OK`.
+macro_rules! status_getter {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $t:ty, |$inst:ident, $kind:ident| $get:expr) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As for [`with_instance`]; `value` points to a writable value.
+        pub unsafe fn $name<M: Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut $t) -> fmi2Status {
+            // SAFETY: contract of this function.
+            unsafe {
+                with_instance::<M>(c, Func::$func, |$inst| {
+                    let out = out_ref(value, "value")?;
+                    let $kind = StatusKind::from_code(s)?;
+                    *out = $get?;
+                    Ok(())
+                })
+            }
+        }
+    };
+}
+
+status_getter!(
+    /// `fmi2GetStatus`: `fmi2DoStepStatus` gives the status of the last step; other kinds
+    /// return `fmi2Discard`.
+    get_status, GetStatus, fmi2Status, |inst, kind| inst.get_status(kind).map(c_status)
+);
+status_getter!(
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` gives the current time.
+    get_real_status, GetRealStatus, fmi2Real, |inst, kind| inst.get_real_status(kind)
+);
+status_getter!(
+    /// `fmi2GetIntegerStatus`: always `fmi2Discard`.
+    get_integer_status, GetIntegerStatus, fmi2Integer, |inst, kind| inst.get_integer_status(kind)
+);
+status_getter!(
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` is false.
+    get_boolean_status, GetBooleanStatus, fmi2Boolean, |inst, kind| inst.get_boolean_status(kind).map(fmi2Boolean::from)
+);
+
+/// `fmi2GetStringStatus`: always `fmi2Discard` (nothing is pending).
+///
+/// # Safety
+/// As for [`with_instance`]; `value` points to a writable `fmi2String`.
+pub unsafe fn get_string_status<M: Model>(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::GetStringStatus, |inst| {
+            out_ref(value, "value")?;
+            inst.get_string_status(StatusKind::from_code(s)?)
+        })
+    }
+}

@@ -1,0 +1,1186 @@
+//! The instance of a model and its FMI 2.0 Co-Simulation state machine, in safe Rust.
+//!
+//! The ABI layer ([`crate::abi`]) turns raw pointers into slices and strings and calls the methods
+//! here; every method returns a `Result` whose error names the function, the variable and the
+//! reason. The error is logged once, at the boundary.
+//!
+//! # Behaviour
+//! - Every function has a mask of the states it may be called in ([`Func::mask`]); a call in any
+//!   other state is rejected with `fmi2Error` and changes nothing.
+//! - A rejected `fmi2Set*` call with several values changes none of them.
+//! - `fmi2DoStep` requires `currentCommunicationPoint` to equal the instance time within
+//!   [`time_tolerance`] (`1e-12 * max(1, |t|)`); after the step the instance time is
+//!   `currentCommunicationPoint + communicationStepSize`, so importers that compute the
+//!   communication points as `t0 + n*h` or by summing `h` are both accepted.
+//! - A model `Discard` from `do_step` returns `fmi2Discard` and moves to `StepFailed` (the
+//!   model's values stay those of the last communication point; `fmi2GetBooleanStatus(
+//!   fmi2Terminated)` is false, the importer may reset, restore a state or terminate). A model
+//!   `Error` from `do_step` and a caught panic move to `Error`, from which only getters, state
+//!   restore, `fmi2Reset` and `fmi2FreeInstance` are allowed.
+
+use std::collections::HashMap;
+
+use crate::guid::{fnv1a_64, guid};
+use crate::logging::{Category, CATEGORIES};
+use crate::table::{Causality, Kind, VarType, Variability, Variable};
+use crate::{Model, ModelError, Severity};
+
+/// An FMI status as returned by the functions of the standard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// `fmi2OK`
+    Ok,
+    /// `fmi2Warning`
+    Warning,
+    /// `fmi2Discard`
+    Discard,
+    /// `fmi2Error`
+    Error,
+    /// `fmi2Fatal`
+    Fatal,
+}
+
+impl Status {
+    /// The log category of messages with this status.
+    pub fn category(self) -> Category {
+        match self {
+            Status::Ok => Category::Calls,
+            Status::Warning => Category::Warning,
+            Status::Discard => Category::Discard,
+            Status::Error => Category::Error,
+            Status::Fatal => Category::Fatal,
+        }
+    }
+}
+
+/// A rejected call: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FmiError {
+    /// `Discard`, `Error` or `Fatal`.
+    pub status: Status,
+    /// What was wrong, naming the variable and the reason (without the function name).
+    pub message: String,
+}
+
+impl FmiError {
+    /// An `fmi2Error`.
+    pub fn error(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+    /// An `fmi2Discard`.
+    pub fn discard(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Discard,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<ModelError> for FmiError {
+    fn from(e: ModelError) -> Self {
+        match e.severity {
+            Severity::Discard => FmiError::discard(e.message),
+            Severity::Error => FmiError::error(e.message),
+        }
+    }
+}
+
+impl std::fmt::Display for FmiError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for FmiError {}
+
+/// Result of an instance method.
+pub type FmiResult<T = ()> = Result<T, FmiError>;
+
+/// The states of an FMI 2.0 Co-Simulation slave (as in the Modelica Reference FMUs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiState {
+    /// Before `fmi2Instantiate` / after `fmi2FreeInstance`.
+    StartAndEnd,
+    /// After `fmi2Instantiate` or `fmi2Reset`.
+    Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    InitializationMode,
+    /// Ready for `fmi2DoStep`.
+    StepComplete,
+    /// An asynchronous step is running (never entered: steps are synchronous).
+    StepInProgress,
+    /// The last `fmi2DoStep` returned `fmi2Discard`.
+    StepFailed,
+    /// A step was canceled (never entered: steps are synchronous).
+    StepCanceled,
+    /// After `fmi2Terminate`.
+    Terminated,
+    /// After a model error in `fmi2DoStep` or a caught panic.
+    Error,
+    /// Not recoverable (never entered: instances are independent, so a failing instance is
+    /// put in `Error`).
+    Fatal,
+}
+
+impl FmiState {
+    const ALL: [FmiState; 10] = [
+        FmiState::StartAndEnd,
+        FmiState::Instantiated,
+        FmiState::InitializationMode,
+        FmiState::StepComplete,
+        FmiState::StepInProgress,
+        FmiState::StepFailed,
+        FmiState::StepCanceled,
+        FmiState::Terminated,
+        FmiState::Error,
+        FmiState::Fatal,
+    ];
+
+    /// The bit of this state in a [`Func::mask`].
+    pub const fn bit(self) -> u32 {
+        1 << self as u32
+    }
+
+    fn code(self) -> u8 {
+        self as u8
+    }
+
+    fn from_code(code: u8) -> Option<FmiState> {
+        Self::ALL.get(usize::from(code)).copied()
+    }
+}
+
+const START_AND_END: u32 = FmiState::StartAndEnd.bit();
+const INSTANTIATED: u32 = FmiState::Instantiated.bit();
+const INIT: u32 = FmiState::InitializationMode.bit();
+const STEP_COMPLETE: u32 = FmiState::StepComplete.bit();
+const STEP_IN_PROGRESS: u32 = FmiState::StepInProgress.bit();
+const STEP_FAILED: u32 = FmiState::StepFailed.bit();
+const STEP_CANCELED: u32 = FmiState::StepCanceled.bit();
+const TERMINATED: u32 = FmiState::Terminated.bit();
+const ERROR: u32 = FmiState::Error.bit();
+
+/// Every state in which the instance exists and is not fatally broken.
+const ALIVE: u32 = INSTANTIATED
+    | INIT
+    | STEP_COMPLETE
+    | STEP_IN_PROGRESS
+    | STEP_FAILED
+    | STEP_CANCELED
+    | TERMINATED
+    | ERROR;
+/// The states in which values may be read.
+const READABLE: u32 =
+    INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+
+/// The FMI functions that act on an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum Func {
+    SetDebugLogging,
+    Instantiate,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Func {
+    /// The C name of the function, e.g. `fmi2DoStep`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::SetDebugLogging => "fmi2SetDebugLogging",
+            Func::Instantiate => "fmi2Instantiate",
+            Func::FreeInstance => "fmi2FreeInstance",
+            Func::SetupExperiment => "fmi2SetupExperiment",
+            Func::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Func::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Func::Terminate => "fmi2Terminate",
+            Func::Reset => "fmi2Reset",
+            Func::GetReal => "fmi2GetReal",
+            Func::GetInteger => "fmi2GetInteger",
+            Func::GetBoolean => "fmi2GetBoolean",
+            Func::GetString => "fmi2GetString",
+            Func::SetReal => "fmi2SetReal",
+            Func::SetInteger => "fmi2SetInteger",
+            Func::SetBoolean => "fmi2SetBoolean",
+            Func::SetString => "fmi2SetString",
+            Func::GetFMUstate => "fmi2GetFMUstate",
+            Func::SetFMUstate => "fmi2SetFMUstate",
+            Func::FreeFMUstate => "fmi2FreeFMUstate",
+            Func::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
+            Func::SerializeFMUstate => "fmi2SerializeFMUstate",
+            Func::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
+            Func::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Func::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Func::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Func::DoStep => "fmi2DoStep",
+            Func::CancelStep => "fmi2CancelStep",
+            Func::GetStatus => "fmi2GetStatus",
+            Func::GetRealStatus => "fmi2GetRealStatus",
+            Func::GetIntegerStatus => "fmi2GetIntegerStatus",
+            Func::GetBooleanStatus => "fmi2GetBooleanStatus",
+            Func::GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+
+    /// The states in which the function may be called (bits of [`FmiState::bit`]).
+    pub fn mask(self) -> u32 {
+        match self {
+            Func::SetDebugLogging | Func::FreeInstance | Func::Reset => ALIVE,
+            Func::Instantiate => START_AND_END,
+            Func::SetupExperiment | Func::EnterInitializationMode => INSTANTIATED,
+            Func::ExitInitializationMode => INIT,
+            Func::Terminate => STEP_COMPLETE | STEP_FAILED,
+            Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => READABLE,
+            Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => {
+                INSTANTIATED | INIT | STEP_COMPLETE
+            }
+            Func::GetFMUstate
+            | Func::SetFMUstate
+            | Func::FreeFMUstate
+            | Func::SerializedFMUstateSize
+            | Func::SerializeFMUstate
+            | Func::DeSerializeFMUstate => READABLE,
+            Func::GetDirectionalDerivative => {
+                INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR
+            }
+            Func::SetRealInputDerivatives => INSTANTIATED | INIT | STEP_COMPLETE,
+            Func::GetRealOutputDerivatives => {
+                STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR
+            }
+            Func::DoStep => STEP_COMPLETE,
+            Func::CancelStep => STEP_IN_PROGRESS,
+            Func::GetStatus
+            | Func::GetRealStatus
+            | Func::GetIntegerStatus
+            | Func::GetBooleanStatus
+            | Func::GetStringStatus => {
+                STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | STEP_CANCELED | TERMINATED
+            }
+        }
+    }
+}
+
+/// The tolerance within which two times are taken as equal: `1e-12 * max(1, |t|)` seconds.
+pub fn time_tolerance(t: f64) -> f64 {
+    1e-12 * t.abs().max(1.0)
+}
+
+/// The receiver of log messages: `(status, category, message)`. The message is plain text;
+/// the ABI layer escapes it for the importer's logger.
+pub type LogSink = Box<dyn Fn(Status, Category, &str) + Send>;
+
+/// What an FMU state snapshot holds besides the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LayerState {
+    state: FmiState,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    last_step: Status,
+}
+
+/// A saved FMU state (`fmi2FMUstate` points to one, owned by the instance's registry).
+#[derive(Clone)]
+pub struct Snapshot<M: Model> {
+    model: M,
+    layer: LayerState,
+}
+
+/// Magic bytes at the start of a serialized FMU state.
+pub const STATE_MAGIC: [u8; 8] = *b"FMI2SLV\0";
+/// Version of the serialized FMU state format.
+pub const STATE_FORMAT_VERSION: u32 = 1;
+/// Size of the layer fields in a serialized state: state u8, time f64, start time f64,
+/// stop-time-defined u8, stop time f64, last step status u8.
+const LAYER_BYTES: usize = 1 + 8 + 8 + 1 + 8 + 1;
+
+/// One instance of model `M` with the FMI layer's state.
+pub struct Instance<M: Model> {
+    model: M,
+    layer: LayerState,
+    guid: String,
+    index: HashMap<u32, usize>,
+    log: LogSink,
+    enabled: [bool; CATEGORIES.len()],
+    snapshots: Vec<Box<Snapshot<M>>>,
+}
+
+impl<M: Model> Instance<M> {
+    /// A new instance in state `Instantiated` with every start value. With `logging_on`, every
+    /// category is enabled; otherwise only the status categories (warnings, discards, errors)
+    /// are, and `logCalls` is off.
+    pub fn new(log: LogSink, logging_on: bool) -> Self {
+        let index = M::variables()
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.value_reference, i))
+            .collect();
+        let mut enabled = [true; CATEGORIES.len()];
+        enabled[Category::Calls as usize] = logging_on;
+        Self {
+            model: M::new(),
+            layer: Self::fresh_layer(),
+            guid: guid::<M>(),
+            index,
+            log,
+            enabled,
+            snapshots: Vec::new(),
+        }
+    }
+
+    fn fresh_layer() -> LayerState {
+        LayerState {
+            state: FmiState::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            last_step: Status::Ok,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> FmiState {
+        self.layer.state
+    }
+
+    /// The current time in s.
+    pub fn time(&self) -> f64 {
+        self.layer.time
+    }
+
+    /// The model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// The GUID this instance was created for.
+    pub fn guid(&self) -> &str {
+        &self.guid
+    }
+
+    /// Whether messages of `category` are passed to the logger.
+    pub fn is_enabled(&self, category: Category) -> bool {
+        self.enabled[category as usize]
+    }
+
+    /// Pass a message to the logger when its category is enabled.
+    pub fn log(&self, status: Status, category: Category, message: &str) {
+        if self.is_enabled(category) {
+            (self.log)(status, category, message);
+        }
+    }
+
+    /// Log a `logCalls` message built lazily.
+    pub fn log_call(&self, message: impl FnOnce() -> String) {
+        if self.is_enabled(Category::Calls) {
+            (self.log)(Status::Ok, Category::Calls, &message());
+        }
+    }
+
+    /// Log a rejected call of `func` with its status category.
+    pub fn log_error(&self, func: Func, error: &FmiError) {
+        self.log(
+            error.status,
+            error.status.category(),
+            &format!("{}: {}", func.name(), error.message),
+        );
+    }
+
+    /// Reject `func` unless the current state is in its mask.
+    pub fn check_state(&self, func: Func) -> FmiResult {
+        if func.mask() & self.layer.state.bit() != 0 {
+            Ok(())
+        } else {
+            Err(FmiError::error(format!(
+                "illegal call sequence: called in state {:?}",
+                self.layer.state
+            )))
+        }
+    }
+
+    /// Put the instance in state `Error` (after a caught panic).
+    pub fn poison(&mut self) {
+        self.layer.state = FmiState::Error;
+    }
+
+    /// `fmi2SetDebugLogging`: switch the listed categories (all when `categories` is empty)
+    /// on or off. An unknown category rejects the whole call.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> FmiResult {
+        if categories.is_empty() {
+            self.enabled = [on; CATEGORIES.len()];
+            return Ok(());
+        }
+        let mut enabled = self.enabled;
+        for name in categories {
+            let c = Category::from_name(name).ok_or_else(|| {
+                let known: Vec<&str> = CATEGORIES.iter().map(|c| c.0).collect();
+                FmiError::error(format!(
+                    "unknown log category \"{name}\" (known: {})",
+                    known.join(", ")
+                ))
+            })?;
+            enabled[c as usize] = on;
+        }
+        self.enabled = enabled;
+        Ok(())
+    }
+
+    /// `fmi2SetupExperiment`. The tolerance is accepted and not used.
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> FmiResult {
+        if let Some(tol) = tolerance {
+            if !tol.is_finite() || tol <= 0.0 {
+                return Err(FmiError::error(format!(
+                    "tolerance = {tol} must be finite and > 0"
+                )));
+            }
+        }
+        if !start_time.is_finite() {
+            return Err(FmiError::error(format!(
+                "startTime = {start_time} must be finite"
+            )));
+        }
+        if let Some(stop) = stop_time {
+            if !stop.is_finite() || stop < start_time {
+                return Err(FmiError::error(format!(
+                    "stopTime = {stop} must be finite and >= startTime = {start_time}"
+                )));
+            }
+        }
+        self.layer.start_time = start_time;
+        self.layer.time = start_time;
+        self.layer.stop_time = stop_time;
+        Ok(())
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> FmiResult {
+        self.layer.state = FmiState::InitializationMode;
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: [`Model::initialize`]; on error the instance stays in
+    /// initialization mode, unchanged.
+    pub fn exit_initialization_mode(&mut self) -> FmiResult {
+        let mut model = self.model.clone();
+        model.initialize(self.layer.start_time)?;
+        self.model = model;
+        self.layer.time = self.layer.start_time;
+        self.layer.state = FmiState::StepComplete;
+        Ok(())
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> FmiResult {
+        self.layer.state = FmiState::Terminated;
+        Ok(())
+    }
+
+    /// `fmi2Reset`: a fresh model with start values in state `Instantiated`; logger, log
+    /// categories, GUID and saved FMU states are kept.
+    pub fn reset(&mut self) -> FmiResult {
+        self.model = M::new();
+        self.layer = Self::fresh_layer();
+        Ok(())
+    }
+
+    fn lookup(&self, vr: u32) -> FmiResult<&'static Variable> {
+        self.index
+            .get(&vr)
+            .map(|&i| &M::variables()[i])
+            .ok_or_else(|| FmiError::error(format!("unknown value reference {vr}")))
+    }
+
+    fn lookup_typed(&self, vr: u32, ty: VarType) -> FmiResult<&'static Variable> {
+        let v = self.lookup(vr)?;
+        if v.kind.var_type() != ty {
+            return Err(FmiError::error(format!(
+                "variable {} (value reference {vr}) is of type {:?}, not {ty:?}",
+                v.name,
+                v.kind.var_type()
+            )));
+        }
+        Ok(v)
+    }
+
+    fn check_readable(&self, v: &Variable) -> FmiResult {
+        if self.layer.state == FmiState::Instantiated
+            && !matches!(v.causality, Causality::Parameter | Causality::Input)
+            && v.variability != Variability::Constant
+        {
+            return Err(FmiError::error(format!(
+                "variable {} ({}) cannot be read before fmi2EnterInitializationMode",
+                v.name,
+                causality_name(v.causality)
+            )));
+        }
+        Ok(())
+    }
+
+    fn check_settable(&self, v: &Variable) -> FmiResult {
+        let state = self.layer.state;
+        let allowed = match (v.causality, v.variability) {
+            (_, Variability::Constant) => 0,
+            (Causality::Parameter, Variability::Tunable) => INSTANTIATED | INIT | STEP_COMPLETE,
+            (Causality::Parameter, _) => INSTANTIATED | INIT,
+            (Causality::Input, _) => INSTANTIATED | INIT | STEP_COMPLETE,
+            _ => 0,
+        };
+        if allowed == 0 {
+            return Err(FmiError::error(format!(
+                "variable {} has causality {} and variability {} and cannot be set",
+                v.name,
+                causality_name(v.causality),
+                variability_name(v.variability)
+            )));
+        }
+        if allowed & state.bit() == 0 {
+            let when = if allowed & STEP_COMPLETE != 0 {
+                "Instantiated, InitializationMode or StepComplete"
+            } else {
+                "Instantiated or InitializationMode"
+            };
+            return Err(FmiError::error(format!(
+                "variable {} ({}, {}) can only be set in {when}, not in {state:?}",
+                v.name,
+                causality_name(v.causality),
+                variability_name(v.variability)
+            )));
+        }
+        Ok(())
+    }
+
+    fn check_pairs<T>(vrs: &[u32], values: &[T]) -> FmiResult {
+        if vrs.len() != values.len() {
+            return Err(FmiError::error(format!(
+                "{} value references but {} values",
+                vrs.len(),
+                values.len()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Apply `set` to every value on the model, all or nothing: with more than one value the
+    /// changes are made on a copy that replaces the model only when all succeed.
+    fn apply_all<T: Copy>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T],
+        set: impl Fn(&mut M, u32, T) -> crate::ModelResult<()>,
+    ) -> FmiResult {
+        if vrs.len() == 1 {
+            set(&mut self.model, vrs[0], values[0])?;
+            return Ok(());
+        }
+        let mut model = self.model.clone();
+        for (&vr, &x) in vrs.iter().zip(values) {
+            set(&mut model, vr, x)?;
+        }
+        self.model = model;
+        Ok(())
+    }
+
+    /// `fmi2GetReal`: fills `out` only when every value reference is valid.
+    pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+        Self::check_pairs(vrs, out)?;
+        let mut vals = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let v = self.lookup_typed(vr, VarType::Real)?;
+            self.check_readable(v)?;
+            vals.push(self.model.get_real(vr).map_err(|e| with_name(v, e))?);
+        }
+        out.copy_from_slice(&vals);
+        Ok(())
+    }
+
+    /// `fmi2GetInteger`.
+    pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
+        Self::check_pairs(vrs, out)?;
+        let mut vals = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let v = self.lookup_typed(vr, VarType::Integer)?;
+            self.check_readable(v)?;
+            vals.push(self.model.get_integer(vr).map_err(|e| with_name(v, e))?);
+        }
+        out.copy_from_slice(&vals);
+        Ok(())
+    }
+
+    /// `fmi2GetBoolean`: `true` is written as 1, `false` as 0.
+    pub fn get_boolean(&self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
+        Self::check_pairs(vrs, out)?;
+        let mut vals = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let v = self.lookup_typed(vr, VarType::Boolean)?;
+            self.check_readable(v)?;
+            vals.push(i32::from(
+                self.model.get_boolean(vr).map_err(|e| with_name(v, e))?,
+            ));
+        }
+        out.copy_from_slice(&vals);
+        Ok(())
+    }
+
+    /// `fmi2GetString` / `fmi2SetString`: the table has no String variables, so any value
+    /// reference is unknown.
+    pub fn check_string_vrs(&self, vrs: &[u32]) -> FmiResult {
+        match vrs.first() {
+            None => Ok(()),
+            Some(&vr) => match self.lookup(vr) {
+                Ok(v) => Err(FmiError::error(format!(
+                    "variable {} (value reference {vr}) is of type {:?}, not String",
+                    v.name,
+                    v.kind.var_type()
+                ))),
+                Err(e) => Err(e),
+            },
+        }
+    }
+
+    /// `fmi2SetReal`: every value is checked (settable, finite, within min/max) before any is
+    /// applied.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        Self::check_pairs(vrs, values)?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.lookup_typed(vr, VarType::Real)?;
+            self.check_settable(v)?;
+            if !x.is_finite() {
+                return Err(FmiError::error(format!("{} = {x} is not finite", v.name)));
+            }
+            if let Kind::Real { min, max, unit, .. } = v.kind {
+                let unit = unit.map(|u| format!(" {u}")).unwrap_or_default();
+                if let Some(min) = min {
+                    if x < min {
+                        return Err(FmiError::error(format!(
+                            "{} = {x}{unit} is below its minimum {min}{unit}",
+                            v.name
+                        )));
+                    }
+                }
+                if let Some(max) = max {
+                    if x > max {
+                        return Err(FmiError::error(format!(
+                            "{} = {x}{unit} is above its maximum {max}{unit}",
+                            v.name
+                        )));
+                    }
+                }
+            }
+        }
+        self.apply_all(vrs, values, |m, vr, x| m.set_real(vr, x))
+    }
+
+    /// `fmi2SetInteger`.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+        Self::check_pairs(vrs, values)?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.lookup_typed(vr, VarType::Integer)?;
+            self.check_settable(v)?;
+            if let Kind::Integer { min, max, .. } = v.kind {
+                if let Some(min) = min {
+                    if x < min {
+                        return Err(FmiError::error(format!(
+                            "{} = {x} is below its minimum {min}",
+                            v.name
+                        )));
+                    }
+                }
+                if let Some(max) = max {
+                    if x > max {
+                        return Err(FmiError::error(format!(
+                            "{} = {x} is above its maximum {max}",
+                            v.name
+                        )));
+                    }
+                }
+            }
+        }
+        self.apply_all(vrs, values, |m, vr, x| m.set_integer(vr, x))
+    }
+
+    /// `fmi2SetBoolean`: any nonzero value is `true` (C convention; `fmi2True` is 1).
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+        Self::check_pairs(vrs, values)?;
+        for &vr in vrs {
+            let v = self.lookup_typed(vr, VarType::Boolean)?;
+            self.check_settable(v)?;
+        }
+        let bools: Vec<bool> = values.iter().map(|&x| x != 0).collect();
+        self.apply_all(vrs, &bools, |m, vr, x| m.set_boolean(vr, x))
+    }
+
+    /// `fmi2SetRealInputDerivatives`: only Real inputs, `order` 1, finite values, and only
+    /// when the model can interpolate inputs.
+    pub fn set_real_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> FmiResult {
+        Self::check_pairs(vrs, values)?;
+        Self::check_pairs(vrs, orders)?;
+        let info = M::info();
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            let v = self.lookup_typed(vr, VarType::Real)?;
+            if v.causality != Causality::Input {
+                return Err(FmiError::error(format!(
+                    "variable {} has causality {}; input derivatives can only be set for inputs",
+                    v.name,
+                    causality_name(v.causality)
+                )));
+            }
+            if !info.can_interpolate_inputs {
+                return Err(FmiError::error(format!(
+                    "cannot set the derivative of {}: the FMU does not interpolate inputs (canInterpolateInputs=false)",
+                    v.name
+                )));
+            }
+            if order != 1 {
+                return Err(FmiError::error(format!(
+                    "order {order} of the derivative of {} is not supported (only 1)",
+                    v.name
+                )));
+            }
+            if !x.is_finite() {
+                return Err(FmiError::error(format!(
+                    "derivative of {} = {x} is not finite",
+                    v.name
+                )));
+            }
+        }
+        let triples: Vec<(i32, f64)> = orders.iter().copied().zip(values.iter().copied()).collect();
+        self.apply_all(vrs, &triples, |m, vr, (order, x)| {
+            m.set_input_derivative(vr, order, x)
+        })
+    }
+
+    /// `fmi2GetRealOutputDerivatives`: only Real outputs, `1 <= order <= max`.
+    pub fn get_real_output_derivatives(
+        &self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> FmiResult {
+        Self::check_pairs(vrs, out)?;
+        Self::check_pairs(vrs, orders)?;
+        let max = M::info().max_output_derivative_order;
+        let mut vals = Vec::with_capacity(vrs.len());
+        for (&vr, &order) in vrs.iter().zip(orders) {
+            let v = self.lookup_typed(vr, VarType::Real)?;
+            if v.causality != Causality::Output {
+                return Err(FmiError::error(format!(
+                    "variable {} has causality {}; output derivatives exist only for outputs",
+                    v.name,
+                    causality_name(v.causality)
+                )));
+            }
+            if order < 1 || i64::from(order) > i64::from(max) {
+                return Err(FmiError::error(format!(
+                    "order {order} of the derivative of {} is outside 1..={max} (maxOutputDerivativeOrder)",
+                    v.name
+                )));
+            }
+            vals.push(
+                self.model
+                    .output_derivative(vr, order)
+                    .map_err(|e| with_name(v, e))?,
+            );
+        }
+        out.copy_from_slice(&vals);
+        Ok(())
+    }
+
+    /// `fmi2DoStep`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
+        let now = self.layer.time;
+        if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+            return Err(FmiError::error(format!(
+                "currentCommunicationPoint = {t:e} s differs from the current time {now:e} s"
+            )));
+        }
+        if !h.is_finite() || h <= 0.0 {
+            return Err(FmiError::error(format!(
+                "communicationStepSize = {h:e} s must be finite and > 0"
+            )));
+        }
+        if let Some(stop) = self.layer.stop_time {
+            if t + h > stop + time_tolerance(stop) {
+                return Err(FmiError::error(format!(
+                    "step from {t:e} s by {h:e} s ends after stopTime = {stop:e} s"
+                )));
+            }
+        }
+        let mut model = self.model.clone();
+        match model.do_step(t, h) {
+            Ok(()) => {
+                self.model = model;
+                self.layer.time = t + h;
+                self.layer.last_step = Status::Ok;
+                Ok(())
+            }
+            Err(e) => {
+                let e = FmiError::from(e);
+                self.layer.last_step = e.status;
+                self.layer.state = match e.status {
+                    Status::Discard => FmiState::StepFailed,
+                    _ => FmiState::Error,
+                };
+                Err(e)
+            }
+        }
+    }
+
+    /// `fmi2GetStatus`: only `fmi2DoStepStatus` is answered (with the status of the last
+    /// step); every other kind returns `fmi2Discard`.
+    pub fn get_status(&self, kind: StatusKind) -> FmiResult<Status> {
+        match kind {
+            StatusKind::DoStepStatus => Ok(self.layer.last_step),
+            other => Err(FmiError::discard(format!(
+                "status kind {other:?} is not an fmi2Status"
+            ))),
+        }
+    }
+
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the time of the last communication point.
+    pub fn get_real_status(&self, kind: StatusKind) -> FmiResult<f64> {
+        match kind {
+            StatusKind::LastSuccessfulTime => Ok(self.layer.time),
+            other => Err(FmiError::discard(format!(
+                "status kind {other:?} is not a Real status"
+            ))),
+        }
+    }
+
+    /// `fmi2GetIntegerStatus`: no Integer status exists.
+    pub fn get_integer_status(&self, kind: StatusKind) -> FmiResult<i32> {
+        Err(FmiError::discard(format!(
+            "status kind {kind:?} is not an Integer status"
+        )))
+    }
+
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the FMU never asks to stop).
+    pub fn get_boolean_status(&self, kind: StatusKind) -> FmiResult<bool> {
+        match kind {
+            StatusKind::Terminated => Ok(false),
+            other => Err(FmiError::discard(format!(
+                "status kind {other:?} is not a Boolean status"
+            ))),
+        }
+    }
+
+    /// `fmi2GetStringStatus`: `fmi2PendingStatus` is not available (steps are synchronous).
+    pub fn get_string_status(&self, kind: StatusKind) -> FmiResult<()> {
+        Err(FmiError::discard(format!(
+            "status kind {kind:?} is not available: steps are synchronous, nothing is pending"
+        )))
+    }
+
+    // ---- FMU states -----------------------------------------------------------------
+
+    /// A snapshot of the current instance.
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            model: self.model.clone(),
+            layer: self.layer,
+        }
+    }
+
+    /// Store a snapshot in the registry and return its address (the `fmi2FMUstate`).
+    pub fn register(&mut self, snapshot: Snapshot<M>) -> *mut Snapshot<M> {
+        let mut b = Box::new(snapshot);
+        let p: *mut Snapshot<M> = &mut *b;
+        self.snapshots.push(b);
+        p
+    }
+
+    fn find(&self, addr: usize) -> FmiResult<usize> {
+        self.snapshots
+            .iter()
+            .position(|s| std::ptr::from_ref::<Snapshot<M>>(&**s) as usize == addr)
+            .ok_or_else(|| {
+                FmiError::error(format!(
+                    "FMU state 0x{addr:x} was not created by this instance (or was already freed)"
+                ))
+            })
+    }
+
+    /// Overwrite the registered snapshot at `addr` with `snapshot`.
+    pub fn overwrite(&mut self, addr: usize, snapshot: Snapshot<M>) -> FmiResult {
+        let i = self.find(addr)?;
+        *self.snapshots[i] = snapshot;
+        Ok(())
+    }
+
+    /// `fmi2SetFMUstate`: restore the registered snapshot at `addr`.
+    pub fn restore(&mut self, addr: usize) -> FmiResult {
+        let i = self.find(addr)?;
+        let s = &self.snapshots[i];
+        self.model = s.model.clone();
+        self.layer = s.layer;
+        Ok(())
+    }
+
+    /// `fmi2FreeFMUstate`: drop the registered snapshot at `addr`.
+    pub fn free_snapshot(&mut self, addr: usize) -> FmiResult {
+        let i = self.find(addr)?;
+        self.snapshots.swap_remove(i);
+        Ok(())
+    }
+
+    /// Number of snapshots in the registry.
+    pub fn snapshot_count(&self) -> usize {
+        self.snapshots.len()
+    }
+
+    /// `fmi2SerializeFMUstate`: the bytes of the registered snapshot at `addr`.
+    pub fn serialize_snapshot(&self, addr: usize) -> FmiResult<Vec<u8>> {
+        let i = self.find(addr)?;
+        Ok(serialize_snapshot(&self.guid, &self.snapshots[i]))
+    }
+
+    /// `fmi2DeSerializeFMUstate`: parse bytes made by [`Instance::serialize_snapshot`].
+    pub fn deserialize_snapshot(&self, bytes: &[u8]) -> FmiResult<Snapshot<M>> {
+        deserialize_snapshot(&self.guid, bytes).map_err(FmiError::error)
+    }
+}
+
+/// The `fmi2StatusKind` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StatusKind {
+    /// `fmi2DoStepStatus`
+    DoStepStatus,
+    /// `fmi2PendingStatus`
+    PendingStatus,
+    /// `fmi2LastSuccessfulTime`
+    LastSuccessfulTime,
+    /// `fmi2Terminated`
+    Terminated,
+}
+
+impl StatusKind {
+    /// The kind with C value `code`, or an error naming it.
+    pub fn from_code(code: u32) -> FmiResult<StatusKind> {
+        match code {
+            0 => Ok(StatusKind::DoStepStatus),
+            1 => Ok(StatusKind::PendingStatus),
+            2 => Ok(StatusKind::LastSuccessfulTime),
+            3 => Ok(StatusKind::Terminated),
+            _ => Err(FmiError::error(format!("unknown fmi2StatusKind {code}"))),
+        }
+    }
+}
+
+fn with_name(v: &Variable, e: ModelError) -> FmiError {
+    let mut e = FmiError::from(e);
+    if !e.message.contains(v.name) {
+        e.message = format!("{}: {}", v.name, e.message);
+    }
+    e
+}
+
+/// The FMI name of a causality.
+pub fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+/// The FMI name of a variability.
+pub fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn status_code(s: Status) -> u8 {
+    s as u8
+}
+
+fn status_from_code(c: u8) -> Option<Status> {
+    [
+        Status::Ok,
+        Status::Warning,
+        Status::Discard,
+        Status::Error,
+        Status::Fatal,
+    ]
+    .get(usize::from(c))
+    .copied()
+}
+
+/// Serialize a snapshot: magic, format version (u32), GUID (u32 length + bytes), payload length
+/// (u64), payload = layer fields + model bytes, then FNV-1a 64 of everything before (u64).
+/// Integers and floats are little-endian; floats are stored by their bits.
+pub fn serialize_snapshot<M: Model>(guid: &str, s: &Snapshot<M>) -> Vec<u8> {
+    let model = s.model.serialize();
+    let mut out = Vec::with_capacity(64 + guid.len() + model.len());
+    out.extend_from_slice(&STATE_MAGIC);
+    out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    out.extend_from_slice(&((LAYER_BYTES + model.len()) as u64).to_le_bytes());
+    let l = &s.layer;
+    out.push(l.state.code());
+    out.extend_from_slice(&l.time.to_bits().to_le_bytes());
+    out.extend_from_slice(&l.start_time.to_bits().to_le_bytes());
+    out.push(u8::from(l.stop_time.is_some()));
+    out.extend_from_slice(&l.stop_time.unwrap_or(0.0).to_bits().to_le_bytes());
+    out.push(status_code(l.last_step));
+    out.extend_from_slice(&model);
+    let sum = fnv1a_64(&out);
+    out.extend_from_slice(&sum.to_le_bytes());
+    out
+}
+
+/// A bounds-checked reader over a byte slice.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+        let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
+            format!("serialized FMU state is truncated: {what} needs {n} bytes at offset {}, {} available", self.pos, self.bytes.len().saturating_sub(self.pos))
+        })?;
+        let s = &self.bytes[self.pos..end];
+        self.pos = end;
+        Ok(s)
+    }
+    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+        let s = self.take(N, what)?;
+        let mut a = [0u8; N];
+        a.copy_from_slice(s);
+        Ok(a)
+    }
+    fn u8(&mut self, what: &str) -> Result<u8, String> {
+        Ok(self.array::<1>(what)?[0])
+    }
+    fn u32(&mut self, what: &str) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.array(what)?))
+    }
+    fn u64(&mut self, what: &str) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.array(what)?))
+    }
+    fn f64(&mut self, what: &str) -> Result<f64, String> {
+        Ok(f64::from_bits(self.u64(what)?))
+    }
+}
+
+/// Parse bytes made by [`serialize_snapshot`]; every inconsistency is an error message.
+pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    let mut r = Reader { bytes, pos: 0 };
+    let magic = r.array::<8>("magic")?;
+    if magic != STATE_MAGIC {
+        return Err("not a serialized FMU state of this FMU (wrong magic bytes)".into());
+    }
+    let version = r.u32("format version")?;
+    if version != STATE_FORMAT_VERSION {
+        return Err(format!(
+            "serialized FMU state has format version {version}, this FMU reads version {STATE_FORMAT_VERSION}"
+        ));
+    }
+    let guid_len = r.u32("GUID length")? as usize;
+    let their = r.take(guid_len, "GUID")?;
+    if their != guid.as_bytes() {
+        return Err(format!(
+            "serialized FMU state belongs to GUID {}, this FMU has GUID {guid}",
+            String::from_utf8_lossy(their)
+        ));
+    }
+    let payload_len = r.u64("payload length")?;
+    let expected_total = u64::try_from(r.pos)
+        .ok()
+        .and_then(|p| p.checked_add(payload_len))
+        .and_then(|p| p.checked_add(8));
+    if expected_total != Some(bytes.len() as u64) {
+        return Err(format!(
+            "serialized FMU state has {} bytes, its header announces a payload of {payload_len} bytes ({} in all)",
+            bytes.len(),
+            expected_total.map_or_else(|| "overflow".to_string(), |t| t.to_string())
+        ));
+    }
+    let body_end = bytes.len() - 8;
+    let mut sum_bytes = [0u8; 8];
+    sum_bytes.copy_from_slice(&bytes[body_end..]);
+    if u64::from_le_bytes(sum_bytes) != fnv1a_64(&bytes[..body_end]) {
+        return Err("serialized FMU state is corrupted (checksum mismatch)".into());
+    }
+    let payload_len = payload_len as usize;
+    if payload_len < LAYER_BYTES {
+        return Err(format!(
+            "serialized FMU state payload of {payload_len} bytes is too short"
+        ));
+    }
+    let code = r.u8("state")?;
+    let state = FmiState::from_code(code)
+        .filter(|s| s.bit() & READABLE != 0)
+        .ok_or_else(|| format!("serialized FMU state has an invalid state code {code}"))?;
+    let time = r.f64("time")?;
+    let start_time = r.f64("start time")?;
+    let stop_defined = r.u8("stop time flag")?;
+    let stop = r.f64("stop time")?;
+    let last = r.u8("last step status")?;
+    let last_step = status_from_code(last)
+        .ok_or_else(|| format!("serialized FMU state has an invalid status code {last}"))?;
+    if stop_defined > 1 || !time.is_finite() || !start_time.is_finite() || !stop.is_finite() {
+        return Err("serialized FMU state has invalid time fields".into());
+    }
+    let model_bytes = r.take(payload_len - LAYER_BYTES, "model state")?;
+    let model =
+        M::deserialize(model_bytes).map_err(|e| format!("model state rejected: {}", e.message))?;
+    Ok(Snapshot {
+        model,
+        layer: LayerState {
+            state,
+            time,
+            start_time,
+            stop_time: (stop_defined == 1).then_some(stop),
+            last_step,
+        },
+    })
+}

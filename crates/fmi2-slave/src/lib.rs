@@ -1,0 +1,45 @@
+//! A strict, model-agnostic FMI 2.0 Co-Simulation layer.
+//!
+//! A model implements [`Model`] and describes its variables in a table ([`table::Variable`]);
+//! [`export_fmi2!`] then expands to the `extern "C"` functions of the standard, and
+//! [`model_description_xml`] / [`documentation_html`] write the files of the FMU archive.
+//!
+//! # A cdylib FMU crate
+//! ```ignore
+//! // src/lib.rs
+//! fmi2_slave::export_fmi2!(my_crate::MyModel);
+//! ```
+//! `Cargo.toml` needs `crate-type = ["cdylib", "rlib"]`. rustc exports only `#[no_mangle]`
+//! functions from a cdylib, but that includes those of dependencies (fmi-sys has one); to
+//! export exactly the FMI functions, the crate's `build.rs` passes the version script
+//! `crates/fmi2-slave/fmi2.map` (also [`VERSION_SCRIPT`]) to the linker:
+//! ```ignore
+//! fn main() {
+//!     let map = concat!(env!("CARGO_MANIFEST_DIR"), "/crates/fmi2-slave/fmi2.map");
+//!     println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={map}");
+//!     println!("cargo:rerun-if-changed={map}");
+//! }
+//! ```
+//! (adjust the path to where the crate lives relative to `crates/fmi2-slave`). `fmu-build`
+//! checks the exported symbols of every packaged binary.
+
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(missing_docs)]
+
+pub mod abi;
+pub mod check;
+pub mod docs;
+mod export;
+pub mod guid;
+pub mod instance;
+pub mod logging;
+pub mod model;
+pub mod table;
+pub mod xml;
+
+pub use check::check_table;
+pub use docs::documentation_html;
+pub use export::{EXPORTED_FUNCTIONS, VERSION_SCRIPT};
+pub use guid::guid;
+pub use model::{Model, ModelError, ModelResult, Severity};
+pub use xml::model_description_xml;

@@ -1,0 +1,134 @@
+//! The trait a model implements to become an FMI 2.0 Co-Simulation slave.
+
+use crate::table::{ModelInfo, Variable};
+
+/// How serious a rejected model call is, in FMI terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Severity {
+    /// `fmi2Discard`: the call was refused but the instance is fine (e.g. a step the model cannot take).
+    Discard,
+    /// `fmi2Error`: the call was invalid (bad value, bad reference); the instance keeps its previous state.
+    Error,
+}
+
+/// An error returned by a model: what was wrong, naming the variable or parameter and the reason.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelError {
+    /// Severity as mapped to the FMI status.
+    pub severity: Severity,
+    /// Human-readable message, e.g. `"J_rotor = -1 must be > 0 kg.m2"`.
+    pub message: String,
+}
+
+impl ModelError {
+    /// An `fmi2Error` with the given message.
+    pub fn error(message: impl Into<String>) -> Self {
+        Self {
+            severity: Severity::Error,
+            message: message.into(),
+        }
+    }
+    /// An `fmi2Discard` with the given message.
+    pub fn discard(message: impl Into<String>) -> Self {
+        Self {
+            severity: Severity::Discard,
+            message: message.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Result of a model call.
+pub type ModelResult<T> = Result<T, ModelError>;
+
+/// A model that the FMI layer can export.
+///
+/// The layer owns the FMI state machine, pointer checks, panic boundary, logging and the checks
+/// that follow from the variable table (unknown value reference, wrong type, setting a variable
+/// whose causality/variability forbids it in the current state, non-finite reals, table min/max).
+/// The model only stores values, validates what the table cannot express, and steps.
+///
+/// Every method that can fail must leave `self` unchanged when it returns `Err`.
+pub trait Model: Clone + Send + 'static {
+    /// Static description of the model.
+    fn info() -> &'static ModelInfo;
+
+    /// The variable table. Value references are unique across it.
+    fn variables() -> &'static [Variable];
+
+    /// A new instance with every start value of the table.
+    fn new() -> Self;
+
+    /// Value of a Real variable (any causality). `vr` is a Real of the table.
+    fn get_real(&self, vr: u32) -> ModelResult<f64>;
+    /// Set a Real parameter or input. `vr` is a settable Real of the table, `value` is finite and
+    /// within the table's bounds.
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
+
+    /// Value of an Integer variable.
+    fn get_integer(&self, vr: u32) -> ModelResult<i32> {
+        Err(ModelError::error(format!(
+            "no Integer variable with value reference {vr}"
+        )))
+    }
+    /// Set an Integer parameter or input, within the table's bounds.
+    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult<()> {
+        let _ = value;
+        Err(ModelError::error(format!(
+            "no Integer variable with value reference {vr}"
+        )))
+    }
+    /// Value of a Boolean variable.
+    fn get_boolean(&self, vr: u32) -> ModelResult<bool> {
+        Err(ModelError::error(format!(
+            "no Boolean variable with value reference {vr}"
+        )))
+    }
+    /// Set a Boolean parameter or input.
+    fn set_boolean(&mut self, vr: u32, value: bool) -> ModelResult<()> {
+        let _ = value;
+        Err(ModelError::error(format!(
+            "no Boolean variable with value reference {vr}"
+        )))
+    }
+
+    /// `fmi2ExitInitializationMode`: validate all parameters together and prepare stepping from
+    /// `start_time` (s). On `Err` the instance stays in initialization mode, unchanged.
+    fn initialize(&mut self, start_time: f64) -> ModelResult<()>;
+
+    /// `fmi2DoStep`: advance the model from time `t` by `h` seconds (finite, > 0) with the inputs
+    /// held, or ramped where input derivatives were set. After it, outputs describe `t + h`.
+    fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()>;
+
+    /// `fmi2SetRealInputDerivatives`: the `order`-th time derivative of input `vr` over the next
+    /// step(s). Only called when [`ModelInfo::can_interpolate_inputs`]; `order` ≥ 1, value finite.
+    fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> ModelResult<()> {
+        let _ = (order, value);
+        Err(ModelError::error(format!(
+            "input derivatives are not supported (value reference {vr})"
+        )))
+    }
+
+    /// `fmi2GetRealOutputDerivatives`: the `order`-th time derivative of output `vr` now.
+    /// Only called for `1 <= order <= max_output_derivative_order`.
+    fn output_derivative(&self, vr: u32, order: i32) -> ModelResult<f64> {
+        let _ = order;
+        Err(ModelError::error(format!(
+            "output derivatives are not supported (value reference {vr})"
+        )))
+    }
+
+    /// The complete instance state (parameters, inputs, dynamic state) as bytes, so that
+    /// [`Model::deserialize`] restores it bit for bit. The layer adds a header and checksum.
+    fn serialize(&self) -> Vec<u8>;
+
+    /// Rebuild an instance from [`Model::serialize`] output; `Err` on any malformed input.
+    fn deserialize(bytes: &[u8]) -> ModelResult<Self>;
+}

@@ -1,0 +1,391 @@
+//! `modelDescription.xml` from the table: serde structs mirroring the FMI 2.0 schema,
+//! serialized with quick-xml. The output is deterministic (no generation date).
+
+use serde::Serialize;
+
+use crate::check::effective_initial;
+use crate::guid::guid;
+use crate::instance::{causality_name, variability_name};
+use crate::logging::CATEGORIES;
+use crate::table::{Causality, Initial, Kind, Variable};
+use crate::Model;
+
+/// Format a real for XML: the shortest representation that reads back to the same bits.
+fn real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+fn initial_name(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct FmiModelDescription {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'static str,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@author")]
+    author: &'static str,
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    variable_naming_convention: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    number_of_event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation,
+    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
+    unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_communication_step_size: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    can_interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    can_run_asynchronuously: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit")]
+    units: Vec<Unit>,
+}
+
+#[derive(Serialize)]
+struct Unit {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "BaseUnit")]
+    base_unit: BaseUnit,
+}
+
+#[derive(Serialize)]
+struct BaseUnit {
+    #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
+    kg: Option<i32>,
+    #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
+    m: Option<i32>,
+    #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
+    s: Option<i32>,
+    #[serde(rename = "@A", skip_serializing_if = "Option::is_none")]
+    a: Option<i32>,
+    #[serde(rename = "@K", skip_serializing_if = "Option::is_none")]
+    k: Option<i32>,
+    #[serde(rename = "@rad", skip_serializing_if = "Option::is_none")]
+    rad: Option<i32>,
+    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
+    factor: Option<String>,
+}
+
+#[derive(Serialize)]
+struct LogCategories {
+    #[serde(rename = "Category")]
+    categories: Vec<LogCategory>,
+}
+
+#[derive(Serialize)]
+struct LogCategory {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: String,
+    #[serde(rename = "@stopTime")]
+    stop_time: String,
+    #[serde(rename = "@stepSize")]
+    step_size: String,
+}
+
+#[derive(Serialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
+    real: Option<RealType>,
+    #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
+    integer: Option<IntegerType>,
+    #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
+    boolean: Option<BooleanType>,
+}
+
+#[derive(Serialize)]
+struct RealType {
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+}
+
+#[derive(Serialize)]
+struct IntegerType {
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<i32>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<i32>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<i32>,
+}
+
+#[derive(Serialize)]
+struct BooleanType {
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<bool>,
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
+    outputs: Option<Unknowns>,
+    #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
+    initial_unknowns: Option<Unknowns>,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: usize,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+    #[serde(rename = "@dependenciesKind", skip_serializing_if = "Option::is_none")]
+    dependencies_kind: Option<String>,
+}
+
+fn scalar_variable(v: &Variable) -> ScalarVariable {
+    let mut sv = ScalarVariable {
+        name: v.name,
+        value_reference: v.value_reference,
+        description: v.description,
+        causality: causality_name(v.causality),
+        variability: variability_name(v.variability),
+        initial: if v.causality == Causality::Input {
+            None
+        } else {
+            v.initial.map(initial_name)
+        },
+        real: None,
+        integer: None,
+        boolean: None,
+    };
+    match v.kind {
+        Kind::Real {
+            start,
+            unit,
+            min,
+            max,
+        } => {
+            sv.real = Some(RealType {
+                unit,
+                min: min.map(real),
+                max: max.map(real),
+                start: start.map(real),
+            })
+        }
+        Kind::Integer { start, min, max } => sv.integer = Some(IntegerType { min, max, start }),
+        Kind::Boolean { start } => sv.boolean = Some(BooleanType { start }),
+    }
+    sv
+}
+
+/// The `<Unknown>` entries of `<Outputs>`: every output in table order, with the 1-based
+/// indices of the inputs it depends on directly (`dependencies=""` when none).
+fn outputs(vars: &[Variable]) -> Vec<Unknown> {
+    let index_of = |vr: u32| {
+        vars.iter()
+            .position(|w| w.value_reference == vr)
+            .map(|i| i + 1)
+    };
+    vars.iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| {
+            let mut deps: Vec<usize> = v.depends_on.iter().filter_map(|&d| index_of(d)).collect();
+            deps.sort_unstable();
+            let dependencies = deps
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(" ");
+            let kinds = vec!["fixed"; deps.len()].join(" ");
+            Unknown {
+                index: i + 1,
+                dependencies: Some(dependencies),
+                dependencies_kind: (!deps.is_empty()).then_some(kinds),
+            }
+        })
+        .collect()
+}
+
+/// The `<Unknown>` entries of `<InitialUnknowns>`: outputs with initial approx or calculated
+/// and calculated parameters, in ascending index order, without `dependencies` (which the
+/// standard reads as "depends on all knowns").
+fn initial_unknowns(vars: &[Variable]) -> Vec<Unknown> {
+    vars.iter()
+        .enumerate()
+        .filter(|(_, v)| match v.causality {
+            Causality::Output => matches!(
+                effective_initial(v),
+                Some(Initial::Approx | Initial::Calculated)
+            ),
+            Causality::CalculatedParameter => true,
+            _ => false,
+        })
+        .map(|(i, _)| Unknown {
+            index: i + 1,
+            dependencies: None,
+            dependencies_kind: None,
+        })
+        .collect()
+}
+
+fn description<M: Model>() -> FmiModelDescription {
+    let info = M::info();
+    let vars = M::variables();
+    let nz = |x: i32| (x != 0).then_some(x);
+    let units: Vec<Unit> = info
+        .units
+        .iter()
+        .map(|u| Unit {
+            name: u.name,
+            base_unit: BaseUnit {
+                kg: nz(u.kg),
+                m: nz(u.m),
+                s: nz(u.s),
+                a: nz(u.a),
+                k: nz(u.k),
+                rad: nz(u.rad),
+                factor: (u.factor != 1.0).then(|| real(u.factor)),
+            },
+        })
+        .collect();
+    let outs = outputs(vars);
+    let inits = initial_unknowns(vars);
+    FmiModelDescription {
+        fmi_version: "2.0",
+        model_name: info.model_name,
+        guid: guid::<M>(),
+        description: info.description,
+        author: info.author,
+        version: info.version,
+        generation_tool: "fmi2-slave",
+        variable_naming_convention: "structured",
+        number_of_event_indicators: 0,
+        co_simulation: CoSimulation {
+            model_identifier: info.model_identifier,
+            needs_execution_tool: false,
+            can_handle_variable_communication_step_size: true,
+            can_interpolate_inputs: info.can_interpolate_inputs,
+            max_output_derivative_order: info.max_output_derivative_order,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        },
+        unit_definitions: (!units.is_empty()).then_some(UnitDefinitions { units }),
+        log_categories: LogCategories {
+            categories: CATEGORIES
+                .iter()
+                .map(|&(name, description)| LogCategory { name, description })
+                .collect(),
+        },
+        default_experiment: DefaultExperiment {
+            start_time: real(info.default_experiment.start_time),
+            stop_time: real(info.default_experiment.stop_time),
+            step_size: real(info.default_experiment.step_size),
+        },
+        model_variables: ModelVariables {
+            variables: vars.iter().map(scalar_variable).collect(),
+        },
+        model_structure: ModelStructure {
+            outputs: (!outs.is_empty()).then_some(Unknowns { unknowns: outs }),
+            initial_unknowns: (!inits.is_empty()).then_some(Unknowns { unknowns: inits }),
+        },
+    }
+}
+
+/// The complete `modelDescription.xml` of `M` (UTF-8, indented, ending with a newline).
+/// Deterministic: the same table always gives the same bytes.
+pub fn model_description_xml<M: Model>() -> String {
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut ser = quick_xml::se::Serializer::new(&mut out);
+    ser.indent(' ', 2);
+    // Serializing plain structs of strings and numbers into a String cannot fail; should the
+    // serializer still report an error, it is written into the document so that validation
+    // fails loudly instead of the program panicking.
+    if let Err(e) = description::<M>().serialize(ser) {
+        out.push_str(&format!("<!-- serialization error: {e} -->"));
+    }
+    out.push('\n');
+    out
+}

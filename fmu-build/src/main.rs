@@ -1,0 +1,330 @@
+//! `fmu-build`: builds each FMU crate's cdylib in release mode and writes
+//! `target/fmu/<ModelIdentifier>.fmu` with `modelDescription.xml`, `documentation/index.html`
+//! and `binaries/linux64/<ModelIdentifier>.so`, then reads the archive back and checks it.
+//!
+//! Usage: `cargo run -p fmu-build --release [-- [--only <crate>] [--check-committed | --update-committed]]`
+//! - `--only <crate>`: package only that crate;
+//! - `--check-committed`: fail when a committed `modelDescription.xml` differs from the table;
+//! - `--update-committed`: rewrite the committed files from the table.
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use fmi2_slave::{
+    check_table, documentation_html, guid, model_description_xml, Model, EXPORTED_FUNCTIONS,
+};
+
+/// One FMU to package.
+struct Fmu {
+    /// Cargo package name of the cdylib crate.
+    crate_name: &'static str,
+    /// `modelIdentifier`.
+    model_identifier: fn() -> &'static str,
+    /// `modelDescription.xml`.
+    xml: fn() -> String,
+    /// `documentation/index.html`.
+    docs: fn() -> String,
+    /// The GUID.
+    guid: fn() -> String,
+    /// Table consistency check.
+    check: fn() -> std::result::Result<(), Vec<String>>,
+    /// The committed copy of `modelDescription.xml`, relative to the workspace root.
+    committed_xml: Option<&'static str>,
+}
+
+fn identifier<M: Model>() -> &'static str {
+    M::info().model_identifier
+}
+
+impl Fmu {
+    fn of<M: Model>(crate_name: &'static str, committed_xml: Option<&'static str>) -> Fmu {
+        Fmu {
+            crate_name,
+            model_identifier: identifier::<M>,
+            xml: model_description_xml::<M>,
+            docs: documentation_html::<M>,
+            guid: guid::<M>,
+            check: check_table::<M>,
+            committed_xml,
+        }
+    }
+}
+
+/// The FMUs of the workspace.
+fn fmus() -> Vec<Fmu> {
+    vec![
+        Fmu::of::<gearbox::fmi2::GearboxFmu>("gearbox", Some("modelDescription/modelDescription.xml")),
+    ]
+}
+
+type Result<T = ()> = std::result::Result<T, String>;
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"))
+}
+
+fn build_cdylib(root: &Path, crate_name: &str) -> Result<PathBuf> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(&cargo)
+        .current_dir(root)
+        .args(["build", "--release", "-p", crate_name, "--lib"])
+        .status()
+        .map_err(|e| format!("cannot run {cargo}: {e}"))?;
+    if !status.success() {
+        return Err(format!(
+            "cargo build --release -p {crate_name} --lib failed ({status})"
+        ));
+    }
+    let so = target_dir(root)
+        .join("release")
+        .join(format!("lib{}.so", crate_name.replace('-', "_")));
+    if !so.is_file() {
+        return Err(format!("{} was not built", so.display()));
+    }
+    Ok(so)
+}
+
+/// The dynamic symbols a shared library defines (`nm -D --defined-only`).
+fn exported_symbols(so: &Path) -> Result<Vec<String>> {
+    let out = Command::new("nm")
+        .args(["-D", "--defined-only", "--format=posix"])
+        .arg(so)
+        .output()
+        .map_err(|e| format!("cannot run nm: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "nm failed on {}: {}",
+            so.display(),
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .map(|s| s.split('@').next().unwrap_or(s).to_string())
+        .collect())
+}
+
+fn check_exports(so: &Path) -> Result {
+    let syms = exported_symbols(so)?;
+    let missing: Vec<&str> = EXPORTED_FUNCTIONS
+        .iter()
+        .copied()
+        .filter(|f| !syms.iter().any(|s| s == f))
+        .collect();
+    let extra: Vec<&String> = syms
+        .iter()
+        .filter(|s| !EXPORTED_FUNCTIONS.contains(&s.as_str()))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "{} does not export {}",
+            so.display(),
+            missing.join(", ")
+        ));
+    }
+    if !extra.is_empty() {
+        return Err(format!(
+            "{} exports symbols besides the FMI functions: {:?} (see crates/fmi2-slave/fmi2.map)",
+            so.display(),
+            extra
+        ));
+    }
+    Ok(())
+}
+
+fn write_fmu(path: &Path, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result {
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let deflate = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{id}.so"), so),
+        ("documentation/index.html".into(), docs.as_bytes()),
+    ];
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), deflate)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
+        zip.write_all(bytes)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
+    }
+    zip.finish()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(())
+}
+
+fn read_entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Result<Vec<u8>> {
+    let mut f = archive
+        .by_name(name)
+        .map_err(|e| format!("entry {name} missing: {e}"))?;
+    let mut v = Vec::new();
+    f.read_to_end(&mut v)
+        .map_err(|e| format!("entry {name}: {e}"))?;
+    Ok(v)
+}
+
+/// Read the archive back: entries present, XML and docs equal to the table's, the GUID in the
+/// XML equal to the binary's, every FMI function exported and nothing else.
+fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
+    let id = (fmu.model_identifier)();
+    let file =
+        std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+    let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
+    let so_name = format!("binaries/linux64/{id}.so");
+    let mut names: Vec<String> = archive
+        .file_names()
+        .map(|n| {
+            n.map(|n| n.to_string())
+                .map_err(|e| format!("{}: {e}", path.display()))
+        })
+        .collect::<Result<_>>()?;
+    names.sort();
+    let mut expected = vec![
+        "documentation/index.html".to_string(),
+        "modelDescription.xml".to_string(),
+        so_name.clone(),
+    ];
+    expected.sort();
+    if names != expected {
+        return Err(format!(
+            "{}: entries {names:?}, expected {expected:?}",
+            path.display()
+        ));
+    }
+    let xml = String::from_utf8(read_entry(&mut archive, "modelDescription.xml")?)
+        .map_err(|_| "modelDescription.xml is not UTF-8".to_string())?;
+    if xml != (fmu.xml)() {
+        return Err(format!(
+            "{}: modelDescription.xml differs from the table",
+            path.display()
+        ));
+    }
+    let guid = (fmu.guid)();
+    if !xml.contains(&format!("guid=\"{guid}\"")) {
+        return Err(format!(
+            "{}: modelDescription.xml does not carry GUID {guid}",
+            path.display()
+        ));
+    }
+    if read_entry(&mut archive, "documentation/index.html")? != (fmu.docs)().into_bytes() {
+        return Err(format!(
+            "{}: documentation/index.html differs",
+            path.display()
+        ));
+    }
+    let so = read_entry(&mut archive, &so_name)?;
+    let extracted = tmp.join(format!("{id}.so"));
+    std::fs::write(&extracted, &so).map_err(|e| format!("{}: {e}", extracted.display()))?;
+    check_exports(&extracted)?;
+    Ok(())
+}
+
+fn committed(root: &Path, fmu: &Fmu, update: bool) -> Result {
+    let Some(rel) = fmu.committed_xml else {
+        return Ok(());
+    };
+    let path = root.join(rel);
+    let xml = (fmu.xml)();
+    if update {
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        std::fs::write(&path, xml).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+        return Ok(());
+    }
+    let on_disk = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if on_disk != xml {
+        return Err(format!(
+            "{} differs from the table of {}; run `cargo run -p fmu-build --release -- --update-committed`",
+            path.display(),
+            fmu.crate_name
+        ));
+    }
+    println!("{} matches the table", path.display());
+    Ok(())
+}
+
+fn package(root: &Path, fmu: &Fmu) -> Result<PathBuf> {
+    (fmu.check)().map_err(|p| {
+        format!(
+            "{}: inconsistent variable table:\n  {}",
+            fmu.crate_name,
+            p.join("\n  ")
+        )
+    })?;
+    let id = (fmu.model_identifier)();
+    let so_path = build_cdylib(root, fmu.crate_name)?;
+    check_exports(&so_path)?;
+    let so = std::fs::read(&so_path).map_err(|e| format!("{}: {e}", so_path.display()))?;
+    let out_dir = target_dir(root).join("fmu");
+    std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+    let fmu_path = out_dir.join(format!("{id}.fmu"));
+    write_fmu(&fmu_path, id, &(fmu.xml)(), &(fmu.docs)(), &so)?;
+    let tmp = out_dir.join(format!(".{id}.check"));
+    std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let verified = verify_fmu(&fmu_path, fmu, &tmp);
+    let _ = std::fs::remove_dir_all(&tmp);
+    verified?;
+    Ok(fmu_path)
+}
+
+fn run() -> Result {
+    let mut only = None;
+    let (mut check, mut update) = (false, false);
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--only" => only = Some(args.next().ok_or("--only needs a crate name")?),
+            "--check-committed" => check = true,
+            "--update-committed" => update = true,
+            "-h" | "--help" => {
+                println!(
+                    "usage: fmu-build [--only <crate>] [--check-committed | --update-committed]"
+                );
+                return Ok(());
+            }
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    let root = workspace_root();
+    let all = fmus();
+    let selected: Vec<&Fmu> = all
+        .iter()
+        .filter(|f| only.as_deref().map_or(true, |o| o == f.crate_name))
+        .collect();
+    if selected.is_empty() {
+        return Err(format!("no FMU crate named {}", only.unwrap_or_default()));
+    }
+    for fmu in selected {
+        if check || update {
+            committed(&root, fmu, update)?;
+            continue;
+        }
+        let path = package(&root, fmu)?;
+        println!("{}: {} ({})", fmu.crate_name, path.display(), (fmu.guid)());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("fmu-build: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
