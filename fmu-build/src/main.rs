@@ -55,6 +55,8 @@ impl Fmu {
 fn fmus() -> Vec<Fmu> {
     vec![
         Fmu::of::<gearbox::fmi2::GearboxFmu>("gearbox", Some("modelDescription/modelDescription.xml")),
+        Fmu::of::<rotor::fmi2::RotorFmu>("rotor-fmu", None),
+        Fmu::of::<generator::fmi2::GeneratorFmu>("generator-fmu", None),
     ]
 }
 

@@ -2,66 +2,14 @@
 //! and, once initialized, the time and state. Little-endian, fixed order; the FMI layer adds the
 //! header, the GUID and the checksum around it.
 
+use fmi2_slave::bytes::{Reader, Writer};
+
 use super::GearboxFmu;
 use crate::model::params::{ModelKind, Parameters, SolverKind, SunShaftGeometry};
 use crate::Drivetrain;
 
 /// Version of this payload layout.
 const PAYLOAD_VERSION: u32 = 1;
-
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn f64(&mut self, v: f64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn i32(&mut self, v: i32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn bool(&mut self, v: bool) {
-        self.0.push(u8::from(v));
-    }
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
-        let end = self.at.checked_add(N).filter(|&e| e <= self.bytes.len());
-        let end = end.ok_or_else(|| format!("truncated at byte {} reading {what}", self.at))?;
-        let mut out = [0; N];
-        out.copy_from_slice(&self.bytes[self.at..end]);
-        self.at = end;
-        Ok(out)
-    }
-    fn f64(&mut self, what: &str) -> Result<f64, String> {
-        let v = f64::from_le_bytes(self.take(what)?);
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(format!("{what} = {v} is not finite"))
-        }
-    }
-    fn i32(&mut self, what: &str) -> Result<i32, String> {
-        Ok(i32::from_le_bytes(self.take(what)?))
-    }
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.take(what)?))
-    }
-    fn bool(&mut self, what: &str) -> Result<bool, String> {
-        match self.take::<1>(what)?[0] {
-            0 => Ok(false),
-            1 => Ok(true),
-            b => Err(format!("{what} = {b} is not a boolean")),
-        }
-    }
-}
 
 /// Encode the instance.
 pub fn encode(m: &GearboxFmu) -> Vec<u8> {
@@ -140,7 +88,7 @@ fn reals(p: &Parameters) -> [f64; 21] {
 
 /// Decode an instance; any malformed, truncated or inconsistent input is an error.
 pub fn decode(bytes: &[u8]) -> Result<GearboxFmu, String> {
-    let mut r = Reader { bytes, at: 0 };
+    let mut r = Reader::new(bytes);
     let version = r.u32("payload version")?;
     if version != PAYLOAD_VERSION {
         return Err(format!(
@@ -240,8 +188,6 @@ pub fn decode(bytes: &[u8]) -> Result<GearboxFmu, String> {
         sim.set_time(time);
         m.sim = Some(sim);
     }
-    if r.at != bytes.len() {
-        return Err(format!("{} trailing bytes", bytes.len() - r.at));
-    }
+    r.finish()?;
     Ok(m)
 }

@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+pub mod bytes;
 pub mod check;
 pub mod docs;
 mod export;

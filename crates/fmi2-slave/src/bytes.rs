@@ -1,0 +1,84 @@
+//! Little-endian, fixed-layout byte writer and bounds-checked reader, for models' own
+//! [`crate::Model::serialize`] payloads (the layer adds the header, GUID and checksum).
+
+/// Appends little-endian values to a byte vector.
+#[derive(Debug, Default)]
+pub struct Writer(pub Vec<u8>);
+
+impl Writer {
+    /// Append an `f64`.
+    pub fn f64(&mut self, v: f64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    /// Append an `i32`.
+    pub fn i32(&mut self, v: i32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    /// Append a `u32`.
+    pub fn u32(&mut self, v: u32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    /// Append a Boolean as one byte, 0 or 1.
+    pub fn bool(&mut self, v: bool) {
+        self.0.push(u8::from(v));
+    }
+}
+
+/// Reads little-endian values from a byte slice; every failure names the field.
+#[derive(Debug)]
+pub struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    /// A reader at the start of `bytes`.
+    pub fn new(bytes: &'a [u8]) -> Self {
+        Self { bytes, at: 0 }
+    }
+    fn take<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+        let end = self.at.checked_add(N).filter(|&e| e <= self.bytes.len());
+        let end = end.ok_or_else(|| format!("truncated at byte {} reading {what}", self.at))?;
+        let mut out = [0; N];
+        out.copy_from_slice(&self.bytes[self.at..end]);
+        self.at = end;
+        Ok(out)
+    }
+    /// Read a finite `f64`.
+    pub fn f64(&mut self, what: &str) -> Result<f64, String> {
+        let v = f64::from_le_bytes(self.take(what)?);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("{what} = {v} is not finite"))
+        }
+    }
+    /// Read an `i32`.
+    pub fn i32(&mut self, what: &str) -> Result<i32, String> {
+        Ok(i32::from_le_bytes(self.take(what)?))
+    }
+    /// Read a `u32`.
+    pub fn u32(&mut self, what: &str) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(what)?))
+    }
+    /// Read a Boolean byte (0 or 1).
+    pub fn bool(&mut self, what: &str) -> Result<bool, String> {
+        match self.take::<1>(what)?[0] {
+            0 => Ok(false),
+            1 => Ok(true),
+            b => Err(format!("{what} = {b} is not a Boolean (0 or 1)")),
+        }
+    }
+    /// `Ok` when every byte was read.
+    pub fn finish(&self) -> Result<(), String> {
+        if self.at == self.bytes.len() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} trailing bytes after byte {}",
+                self.bytes.len() - self.at,
+                self.at
+            ))
+        }
+    }
+}

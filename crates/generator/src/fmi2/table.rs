@@ -1,0 +1,123 @@
+//! The variable table of `Generator.fmu`: one row per variable, the single source of value
+//! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
+#![forbid(unsafe_code)]
+
+use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition, Variability, Variable};
+
+use crate::torque::{K_OPT, N_RATED, OMEGA_RATED, P_RATED, Q2_MAX};
+
+macro_rules! variable_table {
+    ($( $var:ident = $vr:literal, $name:literal, $kind:expr, $caus:ident, $varia:ident, $init:expr,
+        $desc:literal, [$($dep:ident),*] ; )*) => {
+        /// Every variable of the FMU, by name; the discriminant is the value reference.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        #[repr(u32)]
+        #[allow(non_camel_case_types)]
+        pub enum Var { $(
+            #[doc = $desc]
+            $var = $vr,
+        )* }
+
+        impl Var {
+            /// The variable with value reference `vr`.
+            pub fn from_vr(vr: u32) -> Option<Var> {
+                match vr { $( $vr => Some(Var::$var), )* _ => None }
+            }
+        }
+
+        /// The table, in the order of `<ModelVariables>`.
+        pub static VARIABLES: &[Variable] = &[ $( Variable {
+            name: $name,
+            value_reference: $vr,
+            kind: $kind,
+            causality: Causality::$caus,
+            variability: Variability::$varia,
+            initial: $init,
+            description: $desc,
+            depends_on: &[$(Var::$dep as u32),*],
+        }, )* ];
+    };
+}
+
+const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
+    Kind::Real {
+        start: Some(start),
+        unit: Some(unit),
+        min,
+        max,
+    }
+}
+const fn real_calc(unit: &'static str) -> Kind {
+    Kind::Real {
+        start: None,
+        unit: Some(unit),
+        min: None,
+        max: None,
+    }
+}
+const POS: Option<f64> = Some(0.0);
+const CALC: Option<Initial> = Some(Initial::Calculated);
+
+variable_table! {
+    OmegaGen = 1, "omega_gen", real(OMEGA_RATED, "rad/s", None, None), Input, Continuous, None,
+        "Generator-shaft speed (Gearbox.fmu output omega_gen)", [];
+
+    Q2 = 10, "Q2", real_calc("N.m"), Output, Continuous, CALC,
+        "Electromagnetic torque on the generator shaft, positive braking. Direct feed-through from omega_gen without lag; with tau > 0 it depends only on the lag state (the declared dependency is then a superset)", [OmegaGen];
+    PEl = 11, "P_el", real_calc("W"), Output, Continuous, CALC,
+        "Electrical power efficiency*Q2*omega_gen", [OmegaGen];
+
+    Mode = 100, "mode", Kind::Integer { start: Some(1), min: Some(1), max: Some(2) }, Parameter, Fixed, None,
+        "Torque law: 1 = rated torque, eq. 8 (T = 60000/(2 pi) P/n); 2 = k_opt omega^2 below rated speed, P_rated/omega above, capped at Q2_max, 0 below omega_min", [];
+    PRated = 101, "P_rated", real(P_RATED, "W", POS, None), Parameter, Fixed, None,
+        "Rated power; must be > 0", [];
+    NRated = 102, "n_rated", real(N_RATED, "rpm", POS, None), Parameter, Fixed, None,
+        "Rated (design) generator speed; must be > 0", [];
+    KOpt = 103, "k_opt", real(K_OPT, "N.m.s2/rad2", POS, None), Parameter, Fixed, None,
+        "Gain of the variable-speed law Q2 = k_opt omega^2; default P_rated/omega_rated^3, continuous at rated speed", [];
+    Q2Max = 104, "Q2_max", real(Q2_MAX, "N.m", POS, None), Parameter, Fixed, None,
+        "Torque cap of the variable-speed law (default 1.2 times rated torque)", [];
+    OmegaMin = 105, "omega_min", real(0.0, "rad/s", POS, None), Parameter, Fixed, None,
+        "Cut-in speed of the variable-speed law: zero torque below it", [];
+    Tau = 106, "tau", real(0.0, "s", POS, None), Parameter, Fixed, None,
+        "Time constant of the first-order torque lag (0 = no lag)", [];
+    Efficiency = 107, "efficiency", Kind::Real { start: Some(1.0), unit: None, min: Some(0.0), max: Some(1.0) }, Parameter, Fixed, None,
+        "Electrical efficiency in P_el = efficiency*Q2*omega_gen (1: losses neglected); must be > 0", [];
+
+    TRated = 200, "T_rated", real_calc("N.m"), CalculatedParameter, Fixed, CALC,
+        "Rated torque P_rated/omega_rated (eq. 8 with the exact constant)", [];
+    OmegaRated = 201, "omega_rated", real_calc("rad/s"), CalculatedParameter, Fixed, CALC,
+        "Rated speed n_rated*2 pi/60", [];
+}
+
+macro_rules! unit {
+    ($name:literal, kg = $kg:expr, m = $m:expr, s = $s:expr, rad = $rad:expr, factor = $f:expr) => {
+        UnitDefinition {
+            name: $name,
+            kg: $kg,
+            m: $m,
+            s: $s,
+            a: 0,
+            k: 0,
+            rad: $rad,
+            factor: $f,
+        }
+    };
+}
+
+/// The units the table uses, with their SI base-unit exponents.
+pub static UNITS: &[UnitDefinition] = &[
+    unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1, factor = 1.0),
+    unit!(
+        "rpm",
+        kg = 0,
+        m = 0,
+        s = -1,
+        rad = 1,
+        factor = std::f64::consts::PI / 30.0
+    ),
+    unit!("N.m", kg = 1, m = 2, s = -2, rad = 0, factor = 1.0),
+    unit!("N.m.s2/rad2", kg = 1, m = 2, s = 0, rad = -2, factor = 1.0),
+    unit!("W", kg = 1, m = 2, s = -3, rad = 0, factor = 1.0),
+    unit!("s", kg = 0, m = 0, s = 1, rad = 0, factor = 1.0),
+];

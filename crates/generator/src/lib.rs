@@ -1,0 +1,13 @@
+//! Electromagnetic torque of a 1.5 MW wind-turbine generator, as a Rust library ([`torque`])
+//! and, through [`fmi2`], the model of the FMI 2.0 Co-Simulation FMU `Generator.fmu` whose output `Q2` loads
+//! `Gearbox.fmu`.
+//!
+//! ```
+//! use generator::torque::{GeneratorParameters, OMEGA_RATED};
+//! let t = GeneratorParameters::default().law(OMEGA_RATED);
+//! assert!((t - 7957.747).abs() < 1e-3);
+//! ```
+
+pub mod fmi2;
+pub mod torque;
+

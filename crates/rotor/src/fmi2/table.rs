@@ -1,0 +1,163 @@
+//! The variable table of `Rotor.fmu`: one row per variable, the single source of value
+//! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
+#![forbid(unsafe_code)]
+
+use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition, Variability, Variable};
+
+macro_rules! variable_table {
+    ($( $var:ident = $vr:literal, $name:literal, $kind:expr, $caus:ident, $varia:ident, $init:expr,
+        $desc:literal, [$($dep:ident),*] ; )*) => {
+        /// Every variable of the FMU, by name; the discriminant is the value reference.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        #[repr(u32)]
+        #[allow(non_camel_case_types)]
+        pub enum Var { $(
+            #[doc = $desc]
+            $var = $vr,
+        )* }
+
+        impl Var {
+            /// The variable with value reference `vr`.
+            pub fn from_vr(vr: u32) -> Option<Var> {
+                match vr { $( $vr => Some(Var::$var), )* _ => None }
+            }
+        }
+
+        /// The table, in the order of `<ModelVariables>`.
+        pub static VARIABLES: &[Variable] = &[ $( Variable {
+            name: $name,
+            value_reference: $vr,
+            kind: $kind,
+            causality: Causality::$caus,
+            variability: Variability::$varia,
+            initial: $init,
+            description: $desc,
+            depends_on: &[$(Var::$dep as u32),*],
+        }, )* ];
+    };
+}
+
+const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
+    Kind::Real {
+        start: Some(start),
+        unit: Some(unit),
+        min,
+        max,
+    }
+}
+const fn real1(start: f64, min: Option<f64>, max: Option<f64>) -> Kind {
+    Kind::Real {
+        start: Some(start),
+        unit: None,
+        min,
+        max,
+    }
+}
+const fn real_calc(unit: Option<&'static str>, min: Option<f64>) -> Kind {
+    Kind::Real {
+        start: None,
+        unit,
+        min,
+        max: None,
+    }
+}
+const fn int(start: i32, min: i32, max: Option<i32>) -> Kind {
+    Kind::Integer {
+        start: Some(start),
+        min: Some(min),
+        max,
+    }
+}
+const fn boolean(start: bool) -> Kind {
+    Kind::Boolean { start: Some(start) }
+}
+const POS: Option<f64> = Some(0.0);
+const CALC: Option<Initial> = Some(Initial::Calculated);
+const DEG: f64 = std::f64::consts::PI / 180.0;
+const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
+
+variable_table! {
+    V = 1, "v", real(crate::aero::RATED_WIND_SPEED, "m/s", POS, None), Input, Continuous, None,
+        "Free-stream wind speed at the hub", [];
+    Omega = 2, "omega", real(crate::aero::RATED_OMEGA, "rad/s", None, None), Input, Continuous, None,
+        "Rotor speed (positive in the direction the aerodynamic torque drives)", [];
+    Pitch = 3, "pitch", real(0.0, "rad", Some(-HALF_PI), Some(HALF_PI)), Input, Continuous, None,
+        "Collective blade pitch, positive towards feather (lowers the angle of attack)", [];
+
+    Q1 = 10, "Q1", real_calc(Some("N.m"), None), Output, Continuous, CALC,
+        "Aerodynamic torque on the rotor shaft, positive driving (sum of eq. 9, corrected)", [V, Omega, Pitch];
+    PAero = 11, "P_aero", real_calc(Some("W"), None), Output, Continuous, CALC,
+        "Aerodynamic power Q1*omega", [V, Omega, Pitch];
+    Thrust = 12, "thrust", real_calc(Some("N"), None), Output, Continuous, CALC,
+        "Rotor thrust along the shaft", [V, Omega, Pitch];
+    Tsr = 13, "tsr", real_calc(None, None), Output, Continuous, CALC,
+        "Tip-speed ratio omega*R/v (0 when v = 0, where it is undefined)", [V, Omega, Pitch];
+    BemConverged = 14, "bem_converged", Kind::Boolean { start: None }, Output, Discrete, CALC,
+        "False when the BEM iteration hit bem_max_iterations at some element: the outputs then use the last iterate (a warning, not an error)", [V, Omega, Pitch];
+    BemIterationsMax = 15, "bem_iterations_max", Kind::Integer { start: None, min: Some(0), max: None }, Output, Discrete, CALC,
+        "Largest number of BEM iterations over the span elements at the present inputs (0 without induction)", [V, Omega, Pitch];
+
+    Radius = 100, "R", real(38.5, "m", POS, None), Parameter, Fixed, None,
+        "Tip radius (77 m diameter, 1.5 MW class); must be > 0", [];
+    HubRadius = 101, "hub_radius", real(1.5, "m", POS, None), Parameter, Fixed, None,
+        "Hub radius where the blade span starts; must be < R", [];
+    Blades = 102, "B", int(3, 1, None), Parameter, Fixed, None, "Number of blades", [];
+    Rho = 103, "rho", real(1.225, "kg/m3", POS, None), Parameter, Fixed, None,
+        "Air density (ISA sea level, 15 degC); must be > 0", [];
+    NElements = 104, "n_elements", int(40, 1, Some(100_000)), Parameter, Fixed, None,
+        "Number of span elements per blade (midpoint rule)", [];
+    ChordRoot = 105, "chord_root", real(3.0, "m", POS, None), Parameter, Fixed, None,
+        "Chord at the hub radius before chord_scale (linear taper); must be > 0", [];
+    ChordTip = 106, "chord_tip", real(1.0, "m", POS, None), Parameter, Fixed, None,
+        "Chord at the tip before chord_scale (linear taper); must be > 0", [];
+    ChordScale = 107, "chord_scale", real1(crate::aero::DEFAULT_CHORD_SCALE, POS, None), Parameter, Fixed, None,
+        "Factor on the chord distribution, tuned so that Q1 = 768.7 kN.m at v = 11.5 m/s, omega = 1.95 rad/s, pitch 0 with induction", [];
+    TsrDesign = 108, "tsr_design", real1(7.0, POS, None), Parameter, Fixed, None,
+        "Design tip-speed ratio of the twist: theta(r) = 2/3 atan(R/(tsr_design r)) - alpha_design", [];
+    AlphaDesign = 109, "alpha_design", real(6.0 * DEG, "rad", Some(-HALF_PI), Some(HALF_PI)), Parameter, Fixed, None,
+        "Design angle of attack of the twist (6 deg); must be below alpha_stall in magnitude", [];
+    Cd0 = 110, "cd0", real1(0.008, POS, None), Parameter, Fixed, None,
+        "Zero-lift drag coefficient of C_D = cd0 + k_drag alpha^2", [];
+    KDrag = 111, "k_drag", real(0.5, "1/rad2", POS, None), Parameter, Fixed, None,
+        "Quadratic drag factor of C_D = cd0 + k_drag alpha^2", [];
+    AlphaStall = 112, "alpha_stall", real(12.0 * DEG, "rad", POS, Some(std::f64::consts::FRAC_PI_4)), Parameter, Fixed, None,
+        "Stall angle: C_L = 2 pi alpha up to it, flat plate from alpha_stall + 8 deg, linear blend between", [];
+    Induction = 113, "induction", boolean(true), Parameter, Fixed, None,
+        "Solve axial and tangential induction by BEM with Prandtl tip loss (false: inflow from v and omega r directly)", [];
+    BemTolerance = 114, "bem_tolerance", real1(1e-8, POS, None), Parameter, Fixed, None,
+        "Convergence tolerance of the BEM iteration on a and a'; must be > 0", [];
+    BemMaxIterations = 115, "bem_max_iterations", int(500, 1, None), Parameter, Fixed, None,
+        "Iteration cap of the BEM iteration per element", [];
+
+    Area = 200, "area", real_calc(Some("m2"), POS), CalculatedParameter, Fixed, CALC,
+        "Swept area pi R^2", [];
+}
+
+macro_rules! unit {
+    ($name:literal, kg = $kg:expr, m = $m:expr, s = $s:expr, rad = $rad:expr) => {
+        UnitDefinition {
+            name: $name,
+            kg: $kg,
+            m: $m,
+            s: $s,
+            a: 0,
+            k: 0,
+            rad: $rad,
+            factor: 1.0,
+        }
+    };
+}
+
+/// The units the table uses, with their SI base-unit exponents.
+pub static UNITS: &[UnitDefinition] = &[
+    unit!("m/s", kg = 0, m = 1, s = -1, rad = 0),
+    unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1),
+    unit!("rad", kg = 0, m = 0, s = 0, rad = 1),
+    unit!("N.m", kg = 1, m = 2, s = -2, rad = 0),
+    unit!("W", kg = 1, m = 2, s = -3, rad = 0),
+    unit!("N", kg = 1, m = 1, s = -2, rad = 0),
+    unit!("m", kg = 0, m = 1, s = 0, rad = 0),
+    unit!("m2", kg = 0, m = 2, s = 0, rad = 0),
+    unit!("kg/m3", kg = 1, m = -3, s = 0, rad = 0),
+    unit!("1/rad2", kg = 0, m = 0, s = 0, rad = -2),
+];

@@ -1,0 +1,15 @@
+//! Aerodynamic torque of a 1.5 MW-class three-blade wind-turbine rotor by blade elements, as a
+//! Rust library ([`aero`]) and, through [`fmi2`], the model of the FMI 2.0 Co-Simulation FMU `Rotor.fmu`
+//! whose output `Q1` drives `Gearbox.fmu`.
+//!
+//! ```
+//! use rotor::aero::{Inflow, RotorParameters, RATED_OMEGA, RATED_TORQUE, RATED_WIND_SPEED};
+//! let loads = RotorParameters::default()
+//!     .loads(&Inflow { v: RATED_WIND_SPEED, omega: RATED_OMEGA, pitch: 0.0 })
+//!     .unwrap();
+//! assert!((loads.torque / RATED_TORQUE - 1.0).abs() < 0.03);
+//! ```
+
+pub mod aero;
+pub mod fmi2;
+

@@ -1,0 +1,300 @@
+//! Physics of the blade-element rotor; every expected value is derived here, not copied.
+
+use std::f64::consts::PI;
+
+use rotor::aero::{
+    element_torque, Inflow, RotorParameters, RATED_OMEGA, RATED_TORQUE, RATED_WIND_SPEED,
+};
+
+fn rated() -> Inflow {
+    Inflow {
+        v: RATED_WIND_SPEED,
+        omega: RATED_OMEGA,
+        pitch: 0.0,
+    }
+}
+
+/// The gearbox ratio (1 + 111/23)(99/23)(104/27).
+fn gearbox_ratio() -> f64 {
+    (1.0 + 111.0 / 23.0) * (99.0 / 23.0) * (104.0 / 27.0)
+}
+
+#[test]
+fn rated_torque_target_is_gearbox_rated_torque() {
+    // Q2 = P/omega at 1.5 MW and 1800 rpm, Q1 = N Q2.
+    let q2 = 1.5e6 / (1800.0 * 2.0 * PI / 60.0);
+    assert!((gearbox_ratio() - 96.5948).abs() < 1e-4);
+    assert!((RATED_TORQUE / (gearbox_ratio() * q2) - 1.0).abs() < 1e-4);
+}
+
+#[test]
+fn rated_point_within_three_percent_with_induction() {
+    let p = RotorParameters::default();
+    assert!(p.induction);
+    let l = p.loads(&rated()).unwrap();
+    assert!(l.converged, "BEM must converge at the rated point");
+    let rel = l.torque / 770e3 - 1.0;
+    assert!(
+        rel.abs() < 0.03,
+        "Q1 = {} N.m is {:.2} % off 770 kN.m",
+        l.torque,
+        100.0 * rel
+    );
+    let rel = l.torque / RATED_TORQUE - 1.0;
+    assert!(
+        rel.abs() < 0.03,
+        "Q1 = {} N.m is {:.2} % off the gearbox rating",
+        l.torque,
+        100.0 * rel
+    );
+    // Power coefficient of a plausible modern rotor, below the Betz limit 16/27.
+    let cp = l.power / (0.5 * p.rho * PI * p.radius * p.radius * RATED_WIND_SPEED.powi(3));
+    assert!(cp > 0.3 && cp < 16.0 / 27.0, "Cp = {cp}");
+}
+
+#[test]
+fn power_is_torque_times_speed_and_tsr() {
+    let p = RotorParameters::default();
+    for (v, omega) in [(6.0, 1.0), (11.5, 1.95), (15.0, 2.2)] {
+        let l = p
+            .loads(&Inflow {
+                v,
+                omega,
+                pitch: 0.05,
+            })
+            .unwrap();
+        assert!((l.power - l.torque * omega).abs() <= 1e-9 * l.power.abs());
+        assert!((l.tsr - omega * p.radius / v).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn element_sum_converges_with_the_number_of_elements() {
+    let mut p = RotorParameters::default();
+    let q = |p: &RotorParameters, n| {
+        RotorParameters {
+            n_elements: n,
+            ..*p
+        }
+        .loads(&rated())
+        .unwrap()
+        .torque
+    };
+    let reference = q(&p, 4000);
+    let mut last_err = f64::INFINITY;
+    for n in [10, 40, 160, 640] {
+        let err = (q(&p, n) - reference).abs();
+        assert!(
+            err < last_err,
+            "error {err} at n = {n} did not decrease from {last_err}"
+        );
+        last_err = err;
+    }
+    assert!(last_err / reference < 1e-3);
+    // The default resolution is within 0.5 % of the converged sum.
+    assert!((q(&p, p.n_elements) / reference - 1.0).abs() < 5e-3);
+    // Without induction too.
+    p.induction = false;
+    let reference = q(&p, 4000);
+    assert!((q(&p, 640) / reference - 1.0).abs() < 1e-4);
+}
+
+#[test]
+fn zero_wind_gives_drag_torque() {
+    for induction in [false, true] {
+        let p = RotorParameters {
+            induction,
+            ..Default::default()
+        };
+        let l = p
+            .loads(&Inflow {
+                v: 0.0,
+                omega: 1.5,
+                pitch: 0.0,
+            })
+            .unwrap();
+        assert!(
+            l.torque < 0.0,
+            "spinning in still air must be braked by drag: {}",
+            l.torque
+        );
+        assert_eq!(l.tsr, 0.0);
+        let still = p
+            .loads(&Inflow {
+                v: 0.0,
+                omega: 0.0,
+                pitch: 0.0,
+            })
+            .unwrap();
+        assert_eq!(still.torque, 0.0);
+        assert_eq!(still.thrust, 0.0);
+    }
+}
+
+#[test]
+fn single_element_without_induction_matches_eq_9_by_hand() {
+    let p = RotorParameters {
+        n_elements: 1,
+        induction: false,
+        hub_radius: 30.0,
+        ..Default::default()
+    };
+    let (v, omega, pitch): (f64, f64, f64) = (10.0, 1.8, 0.02);
+    // One element: midpoint r = 34.25 m, width 8.5 m.
+    let r: f64 = 34.25;
+    let dr = 8.5;
+    let phi = (v / (omega * r)).atan();
+    let w2 = v * v * (1.0 + 1.0 / phi.tan().powi(2));
+    let twist = 2.0 / 3.0 * (p.radius / (p.tsr_design * r)).atan() - p.alpha_design;
+    let alpha = phi - twist - pitch;
+    assert!(alpha.abs() < p.polar.alpha_stall);
+    let cl = 2.0 * PI * alpha;
+    let cd = p.polar.cd0 + p.polar.k_drag * alpha * alpha;
+    let chord = p.chord_scale * (p.chord_root + (p.chord_tip - p.chord_root) * (r - 30.0) / 8.5);
+    let dq = 0.5 * p.rho * w2 * chord * (cl * phi.sin() - cd * phi.cos()) * r * dr;
+    let expected = 3.0 * dq;
+    let got = p.loads(&Inflow { v, omega, pitch }).unwrap().torque;
+    assert!((got / expected - 1.0).abs() < 1e-12, "{got} vs {expected}");
+    assert!((element_torque(p.rho, w2, chord, cl, cd, phi, r, dr) - dq).abs() < 1e-9 * dq.abs());
+}
+
+#[test]
+fn bem_converges_over_the_operating_range() {
+    let p = RotorParameters::default();
+    for v in [4.0, 6.0, 8.0, 10.0, 11.5, 14.0] {
+        for omega in [1.0, 1.5, 1.95] {
+            let l = p
+                .loads(&Inflow {
+                    v,
+                    omega,
+                    pitch: 0.0,
+                })
+                .unwrap();
+            assert!(l.converged, "v = {v}, omega = {omega}: not converged");
+            assert!(l.iterations_max > 0 && l.iterations_max < 500);
+        }
+    }
+    for e in p.elements(&rated()).unwrap() {
+        assert!(
+            e.converged && (0.0..0.5).contains(&e.a),
+            "r = {}: a = {}",
+            e.r,
+            e.a
+        );
+    }
+}
+
+#[test]
+fn iteration_cap_is_reported_as_not_converged() {
+    let p = RotorParameters {
+        bem_max_iterations: 2,
+        ..Default::default()
+    };
+    let l = p.loads(&rated()).unwrap();
+    assert!(!l.converged);
+    assert_eq!(l.iterations_max, 2);
+    assert!(l.torque.is_finite());
+}
+
+#[test]
+fn induction_lowers_the_torque_at_rated() {
+    let with = RotorParameters::default().loads(&rated()).unwrap();
+    let without = RotorParameters {
+        induction: false,
+        ..Default::default()
+    }
+    .loads(&rated())
+    .unwrap();
+    assert!(without.torque > with.torque);
+    assert_eq!(without.iterations_max, 0);
+}
+
+#[test]
+fn pitching_to_feather_reduces_torque_at_rated() {
+    let p = RotorParameters::default();
+    let q0 = p.loads(&rated()).unwrap().torque;
+    let q1 = p
+        .loads(&Inflow {
+            pitch: 0.1,
+            ..rated()
+        })
+        .unwrap()
+        .torque;
+    assert!(q1 < q0);
+}
+
+#[test]
+fn invalid_parameters_and_inputs_are_named() {
+    let p = RotorParameters {
+        hub_radius: 40.0,
+        ..Default::default()
+    };
+    let e = p.loads(&rated()).unwrap_err();
+    assert_eq!(e.name, "hub_radius");
+    assert!(e.to_string().contains("must be < radius"), "{e}");
+    let e = RotorParameters::default()
+        .loads(&Inflow { v: -1.0, ..rated() })
+        .unwrap_err();
+    assert_eq!(e.name, "v");
+    let e = RotorParameters::default()
+        .loads(&Inflow {
+            omega: f64::NAN,
+            ..rated()
+        })
+        .unwrap_err();
+    assert_eq!(e.name, "omega");
+}
+
+/// Steady operation below rated wind with the variable-speed generator law through the
+/// gearbox: the rotor speed where `Q1(ω) = N Q2_law(N ω)`, found by bisection, is a stable
+/// equilibrium (`dQ1/dω < N² dQ2/dω_gen`).
+#[test]
+fn below_rated_equilibrium_with_variable_speed_generator_is_stable() {
+    use generator::torque::{GeneratorParameters, Mode};
+    let n = gearbox_ratio();
+    let rotor = RotorParameters::default();
+    let gen = GeneratorParameters {
+        mode: Mode::VariableSpeed,
+        ..Default::default()
+    };
+    let v = 8.0;
+    let q1 = |w: f64| {
+        rotor
+            .loads(&Inflow {
+                v,
+                omega: w,
+                pitch: 0.0,
+            })
+            .unwrap()
+            .torque
+    };
+    let residual = |w: f64| q1(w) - n * gen.law(n * w);
+    // Bracket above the low-speed stall region (where a second, unstable crossing exists).
+    let (mut lo, mut hi) = (1.0, 1.9);
+    assert!(residual(lo) > 0.0 && residual(hi) < 0.0, "no bracket");
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if residual(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let w = 0.5 * (lo + hi);
+    assert!(residual(w).abs() < 1.0, "residual {} N.m", residual(w));
+    // Below rated: generator speed below 1800 rpm, power below 1.5 MW.
+    assert!(n * w < gen.omega_rated());
+    assert!(q1(w) * w < 1.5e6);
+    let d = 1e-4;
+    let dq1 = (q1(w + d) - q1(w - d)) / (2.0 * d);
+    let dq2 = (gen.law(n * (w + d)) - gen.law(n * (w - d))) / (2.0 * n * d);
+    assert!((dq2 - gen.law_slope(n * w)).abs() < 1e-6 * dq2.abs());
+    assert!(
+        dq1 < n * n * dq2,
+        "unstable: dQ1/domega = {dq1}, N^2 dQ2/domega_gen = {}",
+        n * n * dq2
+    );
+    // The tip-speed ratio settles near the twist's design value region.
+    let tsr = w * rotor.radius / v;
+    assert!(tsr > 5.0 && tsr < 10.0, "tsr = {tsr}");
+}

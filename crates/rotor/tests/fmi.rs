@@ -1,0 +1,157 @@
+//! `Rotor.fmu` driven in-process through the FMI layer, as an importer would.
+
+use fmi2_slave::instance::{FmiState, Instance, Status};
+use fmi2_slave::Model;
+use rotor::aero::{Inflow, RotorParameters};
+use rotor::fmi2::table::Var;
+use rotor::fmi2::RotorFmu;
+
+fn instance() -> Instance<RotorFmu> {
+    Instance::new(Box::new(|_: Status, _, _: &str| {}), false)
+}
+
+fn vr(v: Var) -> u32 {
+    v as u32
+}
+
+#[test]
+fn table_passes_the_layer_checks() {
+    fmi2_slave::check_table::<RotorFmu>().unwrap();
+    let xml = fmi2_slave::model_description_xml::<RotorFmu>();
+    assert!(xml.contains("modelIdentifier=\"Rotor\""));
+    assert!(fmi2_slave::documentation_html::<RotorFmu>().contains("Prandtl"));
+}
+
+#[test]
+fn every_output_depends_on_every_input() {
+    let inputs = [vr(Var::V), vr(Var::Omega), vr(Var::Pitch)];
+    for v in RotorFmu::variables() {
+        if v.causality == fmi2_slave::table::Causality::Output {
+            assert_eq!(v.depends_on, &inputs, "{}", v.name);
+        }
+    }
+}
+
+#[test]
+fn initialize_step_and_read_outputs() {
+    let mut inst = instance();
+    assert_eq!(inst.guid(), fmi2_slave::guid::<RotorFmu>());
+    inst.setup_experiment(None, 0.0, Some(1.0)).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.set_real(&[vr(Var::V), vr(Var::Omega)], &[9.0, 1.6])
+        .unwrap();
+    inst.exit_initialization_mode().unwrap();
+    assert_eq!(inst.state(), FmiState::StepComplete);
+    let direct = RotorParameters::default()
+        .loads(&Inflow {
+            v: 9.0,
+            omega: 1.6,
+            pitch: 0.0,
+        })
+        .unwrap();
+    let mut out = [0.0; 4];
+    let outs = [vr(Var::Q1), vr(Var::PAero), vr(Var::Thrust), vr(Var::Tsr)];
+    let mut t = 0.0;
+    for k in 0..10 {
+        inst.do_step(t, 1e-3).unwrap();
+        t += 1e-3;
+        if k == 5 {
+            inst.set_real(&[vr(Var::V)], &[10.0]).unwrap();
+        }
+    }
+    inst.set_real(&[vr(Var::V)], &[9.0]).unwrap();
+    inst.get_real(&outs, &mut out).unwrap();
+    assert_eq!(
+        out,
+        [direct.torque, direct.power, direct.thrust, direct.tsr]
+    );
+    let mut b = [0];
+    inst.get_boolean(&[vr(Var::BemConverged)], &mut b).unwrap();
+    assert_eq!(b, [1]);
+    let mut it = [0];
+    inst.get_integer(&[vr(Var::BemIterationsMax)], &mut it)
+        .unwrap();
+    assert_eq!(it[0] as u32, direct.iterations_max);
+}
+
+#[test]
+fn non_convergence_is_an_output_not_an_error() {
+    let mut inst = instance();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.set_integer(&[vr(Var::BemMaxIterations)], &[2])
+        .unwrap();
+    inst.exit_initialization_mode().unwrap();
+    inst.do_step(0.0, 0.01).unwrap();
+    let mut b = [1];
+    inst.get_boolean(&[vr(Var::BemConverged)], &mut b).unwrap();
+    assert_eq!(b, [0]);
+}
+
+#[test]
+fn inconsistent_parameters_fail_initialization_naming_them() {
+    let mut inst = instance();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.set_real(&[vr(Var::HubRadius)], &[50.0]).unwrap();
+    let e = inst.exit_initialization_mode().unwrap_err();
+    assert!(e.message.contains("hub_radius"), "{}", e.message);
+    assert!(inst.set_real(&[vr(Var::V)], &[-1.0]).is_err());
+    assert!(inst.set_real(&[vr(Var::Radius)], &[0.0]).is_err());
+}
+
+#[test]
+fn state_serialization_round_trips_and_rejects_bad_bytes() {
+    let mut m = RotorFmu::new();
+    m.set_real(vr(Var::V), 7.5).unwrap();
+    m.set_real(vr(Var::ChordScale), 0.9).unwrap();
+    m.set_boolean(vr(Var::Induction), false).unwrap();
+    m.initialize(0.0).unwrap();
+    let bytes = m.serialize();
+    let back = RotorFmu::deserialize(&bytes).unwrap();
+    assert_eq!(back.serialize(), bytes);
+    assert_eq!(
+        back.get_real(vr(Var::Q1)).unwrap(),
+        m.get_real(vr(Var::Q1)).unwrap()
+    );
+    assert!(RotorFmu::deserialize(&bytes[..bytes.len() - 1])
+        .unwrap_err()
+        .message
+        .contains("truncated"));
+    let mut long = bytes.clone();
+    long.push(0);
+    assert!(RotorFmu::deserialize(&long)
+        .unwrap_err()
+        .message
+        .contains("trailing"));
+    let mut nan = bytes.clone();
+    nan[4..12].copy_from_slice(&f64::NAN.to_le_bytes());
+    assert!(RotorFmu::deserialize(&nan)
+        .unwrap_err()
+        .message
+        .contains("not finite"));
+    let mut version = bytes;
+    version[0] = 9;
+    assert!(RotorFmu::deserialize(&version).is_err());
+    assert!(RotorFmu::deserialize(&[]).is_err());
+}
+
+#[test]
+fn fmu_state_through_the_layer() {
+    let mut inst = instance();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    inst.do_step(0.0, 0.1).unwrap();
+    let addr = inst.register(inst.snapshot()) as usize;
+    let bytes = inst.serialize_snapshot(addr).unwrap();
+    let mut q = [0.0];
+    inst.get_real(&[vr(Var::Q1)], &mut q).unwrap();
+    inst.set_real(&[vr(Var::V)], &[5.0]).unwrap();
+    let snap = inst.deserialize_snapshot(&bytes).unwrap();
+    let addr2 = inst.register(snap) as usize;
+    inst.restore(addr2).unwrap();
+    let mut q2 = [0.0];
+    inst.get_real(&[vr(Var::Q1)], &mut q2).unwrap();
+    assert_eq!(q, q2);
+}
