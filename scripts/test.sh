@@ -14,3 +14,7 @@ echo "== cargo test"
 cargo test --workspace --release
 echo "== pytest"
 .venv/bin/python -m pytest tests/python -q
+echo "== paper figures on a short horizon"
+figs=$(mktemp -d)
+.venv/bin/python examples/paper_figures.py --stop-time 0.2 --out "$figs"
+rm -rf "$figs"

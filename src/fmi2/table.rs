@@ -2,40 +2,7 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 //! The names are the contract of `docs/interface.md`; value references never change once released.
 
-use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition, Variability, Variable};
-
-macro_rules! variable_table {
-    ($( $var:ident = $vr:literal, $name:literal, $kind:expr, $caus:ident, $varia:ident, $init:expr,
-        $desc:literal, [$($dep:ident),*] ; )*) => {
-        /// Every variable of the FMU, by name; the discriminant is the value reference.
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        #[repr(u32)]
-        #[allow(non_camel_case_types)]
-        pub enum Var { $(
-            #[doc = $desc]
-            $var = $vr,
-        )* }
-
-        impl Var {
-            /// The variable with value reference `vr`.
-            pub fn from_vr(vr: u32) -> Option<Var> {
-                match vr { $( $vr => Some(Var::$var), )* _ => None }
-            }
-        }
-
-        /// The table, in the order of `<ModelVariables>`.
-        pub static VARIABLES: &[Variable] = &[ $( Variable {
-            name: $name,
-            value_reference: $vr,
-            kind: $kind,
-            causality: Causality::$caus,
-            variability: Variability::$varia,
-            initial: $init,
-            description: $desc,
-            depends_on: &[$(Var::$dep as u32),*],
-        }, )* ];
-    };
-}
+use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition};
 
 const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
     Kind::Real {
@@ -74,7 +41,7 @@ const fn boolean(start: bool) -> Kind {
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 
-variable_table! {
+fmi2_slave::variable_table! {
     Q1 = 1, "Q1", real(0.0, "N.m", None, None), Input, Continuous, None,
         "Aerodynamic torque on the rotor (main shaft), positive driving", [];
     Q2 = 2, "Q2", real(0.0, "N.m", None, None), Input, Continuous, None,

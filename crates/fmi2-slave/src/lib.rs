@@ -34,6 +34,7 @@ mod export;
 pub mod guid;
 pub mod instance;
 pub mod logging;
+mod macros;
 pub mod model;
 pub mod table;
 pub mod xml;

@@ -10,4 +10,3 @@
 
 pub mod fmi2;
 pub mod torque;
-

@@ -12,4 +12,3 @@
 
 pub mod aero;
 pub mod fmi2;
-

@@ -11,8 +11,8 @@ pub mod table;
 use fmi2_slave::table::{DefaultExperiment, ModelInfo, Variable};
 use fmi2_slave::{Model, ModelError, ModelResult};
 
-use fmi2_slave::bytes::{Reader, Writer};
 use crate::torque::{Generator, GeneratorParameters, Mode, ValueError};
+use fmi2_slave::bytes::{Reader, Writer};
 use table::Var;
 
 /// Static description of `Generator.fmu`.

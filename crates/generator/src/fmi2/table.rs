@@ -2,42 +2,9 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 #![forbid(unsafe_code)]
 
-use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition, Variability, Variable};
+use fmi2_slave::table::{Initial, Kind, UnitDefinition};
 
 use crate::torque::{K_OPT, N_RATED, OMEGA_RATED, P_RATED, Q2_MAX};
-
-macro_rules! variable_table {
-    ($( $var:ident = $vr:literal, $name:literal, $kind:expr, $caus:ident, $varia:ident, $init:expr,
-        $desc:literal, [$($dep:ident),*] ; )*) => {
-        /// Every variable of the FMU, by name; the discriminant is the value reference.
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        #[repr(u32)]
-        #[allow(non_camel_case_types)]
-        pub enum Var { $(
-            #[doc = $desc]
-            $var = $vr,
-        )* }
-
-        impl Var {
-            /// The variable with value reference `vr`.
-            pub fn from_vr(vr: u32) -> Option<Var> {
-                match vr { $( $vr => Some(Var::$var), )* _ => None }
-            }
-        }
-
-        /// The table, in the order of `<ModelVariables>`.
-        pub static VARIABLES: &[Variable] = &[ $( Variable {
-            name: $name,
-            value_reference: $vr,
-            kind: $kind,
-            causality: Causality::$caus,
-            variability: Variability::$varia,
-            initial: $init,
-            description: $desc,
-            depends_on: &[$(Var::$dep as u32),*],
-        }, )* ];
-    };
-}
 
 const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
     Kind::Real {
@@ -58,7 +25,7 @@ const fn real_calc(unit: &'static str) -> Kind {
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 
-variable_table! {
+fmi2_slave::variable_table! {
     OmegaGen = 1, "omega_gen", real(OMEGA_RATED, "rad/s", None, None), Input, Continuous, None,
         "Generator-shaft speed (Gearbox.fmu output omega_gen)", [];
 

@@ -2,40 +2,7 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 #![forbid(unsafe_code)]
 
-use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition, Variability, Variable};
-
-macro_rules! variable_table {
-    ($( $var:ident = $vr:literal, $name:literal, $kind:expr, $caus:ident, $varia:ident, $init:expr,
-        $desc:literal, [$($dep:ident),*] ; )*) => {
-        /// Every variable of the FMU, by name; the discriminant is the value reference.
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        #[repr(u32)]
-        #[allow(non_camel_case_types)]
-        pub enum Var { $(
-            #[doc = $desc]
-            $var = $vr,
-        )* }
-
-        impl Var {
-            /// The variable with value reference `vr`.
-            pub fn from_vr(vr: u32) -> Option<Var> {
-                match vr { $( $vr => Some(Var::$var), )* _ => None }
-            }
-        }
-
-        /// The table, in the order of `<ModelVariables>`.
-        pub static VARIABLES: &[Variable] = &[ $( Variable {
-            name: $name,
-            value_reference: $vr,
-            kind: $kind,
-            causality: Causality::$caus,
-            variability: Variability::$varia,
-            initial: $init,
-            description: $desc,
-            depends_on: &[$(Var::$dep as u32),*],
-        }, )* ];
-    };
-}
+use fmi2_slave::table::{Initial, Kind, UnitDefinition};
 
 const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
     Kind::Real {
@@ -76,7 +43,7 @@ const CALC: Option<Initial> = Some(Initial::Calculated);
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 
-variable_table! {
+fmi2_slave::variable_table! {
     V = 1, "v", real(crate::aero::RATED_WIND_SPEED, "m/s", POS, None), Input, Continuous, None,
         "Free-stream wind speed at the hub", [];
     Omega = 2, "omega", real(crate::aero::RATED_OMEGA, "rad/s", None, None), Input, Continuous, None,
