@@ -237,24 +237,15 @@ impl Drivetrain {
     /// All outputs now.
     pub fn outputs(&self) -> Outputs {
         let nx = self.system.states();
-        let x = self.z.rows(0, nx).clone_owned();
-        self.system.outputs(&x, &self.inputs())
+        self.system
+            .outputs(&self.z.as_slice()[..nx], &self.inputs())
     }
 
     /// One output now.
     pub fn output(&self, which: Output) -> f64 {
-        if which == Output::DeltaVib {
-            return self.output(Output::Delta) - self.output(Output::DeltaSync);
-        }
         let nx = self.system.states();
-        let r = which as usize;
-        let c = &self.system.c;
-        let d = &self.system.d;
-        let mut y = 0.0;
-        for j in 0..nx {
-            y += c[(r, j)] * self.z[j];
-        }
-        y + d[(r, 0)] * self.z[nx] + d[(r, 1)] * self.z[nx + 1]
+        self.system
+            .output(which, &self.z.as_slice()[..nx], &self.inputs())
     }
 
     /// Exact first time derivative of an output now, given the input slopes.

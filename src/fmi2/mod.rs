@@ -88,22 +88,15 @@ impl GearboxFmu {
         }
     }
 
-    /// Check one new parameter value on its own (cross-parameter bounds such as z_ring > z_planet
-    /// are checked when initialization ends, so the order of setting does not matter).
-    fn check_alone(var: Var, apply: impl FnOnce(&mut GearboxFmu)) -> ModelResult<()> {
-        let mut probe = GearboxFmu::new();
+    /// Check one new parameter value against the bounds it has on its own. Bounds that tie
+    /// parameters together (z_ring > z_planet, D1 > D) are checked when initialization ends, so
+    /// the order in which an importer sets parameters does not matter.
+    fn check_alone(&self, apply: impl FnOnce(&mut GearboxFmu)) -> ModelResult<()> {
+        let mut probe = self.clone();
+        probe.sim = None;
         probe.k_s_from_geometry = true;
         apply(&mut probe);
-        match probe.parameters().validate() {
-            Err(e)
-                if table::VARIABLES
-                    .iter()
-                    .any(|v| v.name == e.name && Var::from_vr(v.value_reference) == Some(var)) =>
-            {
-                Err(param_error(e))
-            }
-            _ => Ok(()),
-        }
+        probe.parameters().validate_each().map_err(param_error)
     }
 
     fn set_real_param(&mut self, var: Var, value: f64) -> ModelResult<()> {
@@ -141,7 +134,7 @@ impl GearboxFmu {
                 )))
             }
         };
-        Self::check_alone(var, |m| *field(m) = value)?;
+        self.check_alone(|m| *field(m) = value)?;
         *field(self) = value;
         Ok(())
     }
@@ -168,7 +161,7 @@ impl GearboxFmu {
                         )))
                     }
                 };
-                Self::check_alone(var, |m| *field(m) = value)?;
+                self.check_alone(|m| *field(m) = value)?;
                 *field(self) = value;
             }
         }

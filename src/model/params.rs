@@ -248,6 +248,12 @@ fn teeth(name: &'static str, value: i32) -> Result<(), ParameterError> {
 impl Parameters {
     /// Check every parameter; the first violation is returned, naming the parameter and bound.
     pub fn validate(&self) -> Result<(), ParameterError> {
+        self.validate_each()?;
+        self.validate_together()
+    }
+
+    /// The bounds of each parameter on its own (finite, positive, at least one tooth, ...).
+    pub fn validate_each(&self) -> Result<(), ParameterError> {
         if !self.beta.is_finite() {
             return Err(ParameterError::new("beta", self.beta, "must be finite"));
         }
@@ -264,13 +270,6 @@ impl Parameters {
             ("z_5p", self.z_5p),
         ] {
             teeth(name, z)?;
-        }
-        if self.z_ring <= self.z_planet {
-            return Err(ParameterError::new(
-                "z_ring",
-                self.z_ring,
-                format!("must be > z_planet = {}", self.z_planet),
-            ));
         }
         if self.n_planets < 1 {
             return Err(ParameterError::new(
@@ -312,10 +311,31 @@ impl Parameters {
             if g.d < 0.0 {
                 return Err(ParameterError::new("D", g.d, "must be >= 0 m"));
             }
+            positive("D1", g.d1, "m")?;
+            positive("D2", g.d2, "m")?;
+        }
+        if !self.omega_rotor_start.is_finite() {
+            return Err(ParameterError::new(
+                "omega_rotor_start",
+                self.omega_rotor_start,
+                "must be finite",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The bounds that tie parameters together: z_ring > z_planet, and the sun shaft's outer
+    /// diameters larger than its bore.
+    pub fn validate_together(&self) -> Result<(), ParameterError> {
+        if self.z_ring <= self.z_planet {
+            return Err(ParameterError::new(
+                "z_ring",
+                self.z_ring,
+                format!("must be > z_planet = {}", self.z_planet),
+            ));
+        }
+        if let Some(g) = &self.sun_shaft_geometry {
             for (name, outer) in [("D1", g.d1), ("D2", g.d2)] {
-                if !outer.is_finite() {
-                    return Err(ParameterError::new(name, outer, "must be finite"));
-                }
                 if outer <= g.d {
                     return Err(ParameterError::new(
                         name,
@@ -324,13 +344,6 @@ impl Parameters {
                     ));
                 }
             }
-        }
-        if !self.omega_rotor_start.is_finite() {
-            return Err(ParameterError::new(
-                "omega_rotor_start",
-                self.omega_rotor_start,
-                "must be finite",
-            ));
         }
         Ok(())
     }

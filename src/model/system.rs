@@ -99,6 +99,8 @@ pub struct StateSpace {
     pub c: DMatrix<f64>,
     /// Feed-through D (outputs × 2), rows in [`Output`] order.
     pub d: DMatrix<f64>,
+    /// Cᵀ (2n × outputs): column r is output r's row of C, contiguous in memory.
+    c_rows: DMatrix<f64>,
     /// Quasi-static deflection per unit input: q_static = S u (with q_static\[0\] = 0), n × 2.
     pub quasi_static: DMatrix<f64>,
     /// Natural frequencies (eq. 25) [Hz], ascending, the rigid-body 0 first.
@@ -195,6 +197,7 @@ impl StateSpace {
             .copy_from(&gen.transpose());
 
         let natural_frequencies_hz = modal::natural_frequencies_hz(&mass, &stiffness);
+        let c_rows = c.transpose();
         Self {
             dof: n,
             mass,
@@ -204,6 +207,7 @@ impl StateSpace {
             b,
             c,
             d,
+            c_rows,
             quasi_static,
             natural_frequencies_hz,
             shape: s.clone(),
@@ -220,8 +224,8 @@ impl StateSpace {
         self.natural_frequencies_hz.last().copied().unwrap_or(0.0) * 2.0 * std::f64::consts::PI
     }
 
-    /// All outputs for state `x` and inputs `u`.
-    pub fn outputs(&self, x: &DVector<f64>, u: &[f64; 2]) -> Outputs {
+    /// All outputs for state `x` (2n entries) and inputs `u`.
+    pub fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Outputs {
         let mut y = [0.0; N_OUTPUTS];
         for (i, yi) in y.iter_mut().enumerate() {
             *yi = self.output(Output::ALL[i], x, u);
@@ -237,22 +241,26 @@ impl StateSpace {
         }
     }
 
-    /// One output for state `x` and inputs `u`.
-    pub fn output(&self, which: Output, x: &DVector<f64>, u: &[f64; 2]) -> f64 {
+    /// One output for state `x` (2n entries) and inputs `u`: y = C x + D u, summed in index
+    /// order, the one evaluation every output path goes through.
+    pub fn output(&self, which: Output, x: &[f64], u: &[f64; 2]) -> f64 {
         if which == Output::DeltaVib {
             // δ_vib is defined as δ − δ_sync: computed so, the parts add up exactly.
             return self.output(Output::Delta, x, u) - self.output(Output::DeltaSync, x, u);
         }
         let r = which as usize;
-        self.c.row(r).transpose().dot(x) + self.d[(r, 0)] * u[0] + self.d[(r, 1)] * u[1]
+        let nx = self.states();
+        let row = &self.c_rows.as_slice()[r * nx..(r + 1) * nx];
+        let cx: f64 = row.iter().zip(x).map(|(c, x)| c * x).sum();
+        cx + self.d[(r, 0)] * u[0] + self.d[(r, 1)] * u[1]
     }
 
     /// First time derivative of an output, for inputs u ramping with slopes u̇:
     /// ẏ = C (A x + B u) + D u̇.
     pub fn output_rate(&self, which: Output, x: &DVector<f64>, u: &[f64; 2], du: &[f64; 2]) -> f64 {
-        let r = which as usize;
         let xdot = self.derivative(x, u);
-        self.c.row(r).transpose().dot(&xdot) + self.d[(r, 0)] * du[0] + self.d[(r, 1)] * du[1]
+        // ẏ = C ẋ + D u̇: the output map applied to (ẋ, u̇).
+        self.output(which, xdot.as_slice(), du)
     }
 
     /// State derivative A x + B u.
