@@ -8,7 +8,7 @@ use crate::model::chain::Chain;
 use crate::model::geometry::Ratios;
 use crate::model::params::{ParameterError, Parameters, SolverKind};
 use crate::model::system::{Output, Outputs, StateSpace};
-use crate::solver::exact::DiscretisationCache;
+use crate::solver::exact::{self, DiscretisationCache};
 use crate::solver::rk4;
 
 /// Why a simulation call was refused. The simulation is unchanged after any error.
@@ -25,6 +25,18 @@ pub enum Error {
     },
     /// A step size that is not finite and positive.
     StepSize(f64),
+    /// A step longer than the solver can take for this chain.
+    StepTooLong {
+        /// The rejected step [s].
+        h: f64,
+        /// The longest step the solver takes [s].
+        limit: f64,
+    },
+    /// A step whose result is not finite; the state is left as it was.
+    NonFinite {
+        /// The step [s].
+        h: f64,
+    },
     /// A state vector of the wrong length or with non-finite entries.
     State(String),
 }
@@ -35,6 +47,14 @@ impl fmt::Display for Error {
             Error::Parameter(e) => e.fmt(f),
             Error::Input { name, value } => write!(f, "{name} = {value} must be finite"),
             Error::StepSize(h) => write!(f, "step size h = {h} s must be finite and > 0"),
+            Error::StepTooLong { h, limit } => write!(
+                f,
+                "step size h = {h} s is longer than the {limit:e} s this solver takes for the chain's fastest mode"
+            ),
+            Error::NonFinite { h } => write!(
+                f,
+                "the step of h = {h} s gives a non-finite state (inputs or parameters out of range); the state is unchanged"
+            ),
             Error::State(why) => write!(f, "invalid state: {why}"),
         }
     }
@@ -81,7 +101,7 @@ impl Drivetrain {
         check_input("Q1", u[0])?;
         check_input("Q2", u[1])?;
         let chain = Chain::from_parameters(&params);
-        let system = StateSpace::new(&chain, params.beta);
+        let system = StateSpace::new(&chain, params.beta)?;
         let rho = rk4::spectral_radius(&system, params.beta);
         let nx = system.states();
         let mut sim = Self {
@@ -208,23 +228,39 @@ impl Drivetrain {
         let nx = self.system.states();
         match self.params.solver {
             SolverKind::Exact => {
+                let limit = exact::max_step(&self.system);
+                if h > limit {
+                    return Err(Error::StepTooLong { h, limit });
+                }
                 let d = self.cache.get(&self.system, h);
                 d.apply(&self.z, &mut self.scratch);
-                self.z.rows_mut(0, nx).copy_from(&self.scratch);
             }
             SolverKind::Rk4 => {
+                let limit = rk4::max_step(self.rho);
+                if h > limit {
+                    return Err(Error::StepTooLong { h, limit });
+                }
                 let u = self.inputs();
                 let du = self.input_slopes();
-                let mut x = self.state();
-                rk4::step(&self.system, &mut x, &u, &du, h, rk4::substeps(self.rho, h));
-                self.z.rows_mut(0, nx).copy_from(&x);
+                self.scratch.copy_from(&self.z.rows(0, nx));
+                rk4::step(
+                    &self.system,
+                    &mut self.scratch,
+                    &u,
+                    &du,
+                    h,
+                    rk4::substeps(self.rho, h),
+                );
             }
         }
-        let du = self.input_slopes();
-        if du != [0.0, 0.0] {
-            self.z[nx] += du[0] * h;
-            self.z[nx + 1] += du[1] * h;
+        let (u, du) = (self.inputs(), self.input_slopes());
+        let u_end = [u[0] + du[0] * h, u[1] + du[1] * h];
+        if !(self.scratch.iter().all(|x| x.is_finite()) && u_end.iter().all(|x| x.is_finite())) {
+            return Err(Error::NonFinite { h });
         }
+        self.z.rows_mut(0, nx).copy_from(&self.scratch);
+        self.z[nx] = u_end[0];
+        self.z[nx + 1] = u_end[1];
         self.time += h;
         Ok(())
     }

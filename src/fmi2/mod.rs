@@ -193,7 +193,12 @@ impl Model for GearboxFmu {
         let var = Var::from_vr(vr).ok_or_else(|| unknown(vr, "Real"))?;
         let p = &self.params;
         let g = &self.geometry;
-        let output = |which: Output| -> ModelResult<f64> { Ok(self.current()?.output(which)) };
+        let output = |which: Output| -> ModelResult<f64> {
+            match &self.sim {
+                Some(sim) => Ok(sim.output(which)),
+                None => Ok(self.current()?.output(which)),
+            }
+        };
         let frequency = |k: usize| -> ModelResult<f64> {
             Ok(self
                 .current()?

@@ -10,6 +10,11 @@ use nalgebra::{DMatrix, DVector};
 
 use super::chain::Chain;
 use super::modal;
+use super::params::ParameterError;
+
+/// Largest natural angular frequency the model accepts [rad/s] (1.6e8 Hz): beyond it the
+/// inertias are too small or the stiffnesses too large for double precision to resolve.
+pub const OMEGA_LIMIT: f64 = 1e9;
 
 /// Index of each output in [`Outputs::as_array`] order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -117,8 +122,11 @@ fn to_relative(f: &DVector<f64>, along_shape: f64) -> DVector<f64> {
 }
 
 impl StateSpace {
-    /// Assemble the state-space form of `chain` with damping C = β K.
-    pub fn new(chain: &Chain, beta: f64) -> Self {
+    /// Assemble the state-space form of `chain` with damping C = β K. Parameters that are
+    /// valid one by one can still combine into a chain double precision cannot resolve (a mass
+    /// matrix that is not numerically positive definite, frequencies beyond [`OMEGA_LIMIT`]);
+    /// that is an error naming what is out of range.
+    pub fn new(chain: &Chain, beta: f64) -> Result<Self, ParameterError> {
         let n = chain.dof();
         let s = &chain.shape;
         let mut t = DMatrix::identity(n, n);
@@ -198,7 +206,21 @@ impl StateSpace {
 
         let natural_frequencies_hz = modal::natural_frequencies_hz(&mass, &stiffness);
         let c_rows = c.transpose();
-        Self {
+        let f_max = natural_frequencies_hz.last().copied().unwrap_or(0.0);
+        let finite = [&a, &b, &c, &d, &quasi_static]
+            .iter()
+            .all(|m| m.iter().all(|x| x.is_finite()));
+        if !finite || !f_max.is_finite() || 2.0 * std::f64::consts::PI * f_max > OMEGA_LIMIT {
+            return Err(ParameterError::new(
+                "f[max]",
+                format!("{f_max} Hz"),
+                format!(
+                    "is out of range (the fastest mode must stay below {:.3e} Hz): the inertias are too small or the stiffnesses too large",
+                    OMEGA_LIMIT / (2.0 * std::f64::consts::PI)
+                ),
+            ));
+        }
+        Ok(Self {
             dof: n,
             mass,
             stiffness,
@@ -211,7 +233,7 @@ impl StateSpace {
             quasi_static,
             natural_frequencies_hz,
             shape: s.clone(),
-        }
+        })
     }
 
     /// Number of states 2n.

@@ -21,8 +21,17 @@ pub struct Discretisation {
     pub g: DMatrix<f64>,
 }
 
+/// Largest phase ω_max h [rad] of the fastest mode over one exact step: about 1.6e8 periods.
+/// Beyond it the exponential would need more than ~30 squarings and accuracy is lost.
+pub const MAX_PHASE: f64 = 1e9;
+
+/// Longest step [s] the exact method takes for `system`.
+pub fn max_step(system: &StateSpace) -> f64 {
+    MAX_PHASE / system.omega_max().max(1.0)
+}
+
 impl Discretisation {
-    /// Discretise `system` for step `h` (finite, > 0).
+    /// Discretise `system` for step `h` (finite, > 0, at most [`max_step`]).
     pub fn new(system: &StateSpace, h: f64) -> Self {
         let nx = system.states();
         let n = system.dof;

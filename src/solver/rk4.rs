@@ -25,6 +25,14 @@ pub fn spectral_radius(system: &StateSpace, beta: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Most RK4 sub-steps one communication step may take (a longer step is refused).
+pub const MAX_SUBSTEPS: usize = 1_000_000;
+
+/// Longest step [s] RK4 takes for spectral radius `rho` [1/s] within [`MAX_SUBSTEPS`].
+pub fn max_step(rho: f64) -> f64 {
+    MAX_SUBSTEPS as f64 * STABLE_LAMBDA_H / rho.max(1e-300)
+}
+
 /// Number of RK4 sub-steps for a step `h` so that |λ| h_sub ≤ [`STABLE_LAMBDA_H`].
 pub fn substeps(rho: f64, h: f64) -> usize {
     let m = (rho * h / STABLE_LAMBDA_H).ceil();

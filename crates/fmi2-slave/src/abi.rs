@@ -138,7 +138,7 @@ fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult {
         return Err(FmiError::error(format!("{what} = {p:p} is not aligned")));
     }
     if n.checked_mul(std::mem::size_of::<T>())
-        .map_or(true, |b| b > isize::MAX as usize)
+        .is_none_or(|b| b > isize::MAX as usize)
     {
         return Err(FmiError::error(format!("{what}: length {n} is too large")));
     }

@@ -12,13 +12,14 @@
 //!   [`time_tolerance`] (`1e-12 * max(1, |t|)`); after the step the instance time is
 //!   `currentCommunicationPoint + communicationStepSize`, so importers that compute the
 //!   communication points as `t0 + n*h` or by summing `h` are both accepted.
+//! - A step after which a Real output of the model is not finite (an overflow, e.g. from an
+//!   absurd step size) is refused with `fmi2Error` and the instance stays at the last
+//!   communication point, unchanged.
 //! - A model `Discard` from `do_step` returns `fmi2Discard` and moves to `StepFailed` (the
 //!   model's values stay those of the last communication point; `fmi2GetBooleanStatus(
 //!   fmi2Terminated)` is false, the importer may reset, restore a state or terminate). A model
 //!   `Error` from `do_step` and a caught panic move to `Error`, from which only getters, state
 //!   restore, `fmi2Reset` and `fmi2FreeInstance` are allowed.
-
-use std::collections::HashMap;
 
 use crate::guid::{fnv1a_64, guid};
 use crate::logging::{Category, CATEGORIES};
@@ -175,6 +176,10 @@ const ALIVE: u32 = INSTANTIATED
 /// The states in which values may be read.
 const READABLE: u32 =
     INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+/// The states an FMU state snapshot can have been taken in (and so can be restored to):
+/// StepCanceled is never entered (steps are synchronous), so a serialized state claiming it
+/// is forged and rejected.
+const SNAPSHOT_STATES: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 
 /// The FMI functions that act on an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -256,7 +261,9 @@ impl Func {
     /// The states in which the function may be called (bits of [`FmiState::bit`]).
     pub fn mask(self) -> u32 {
         match self {
-            Func::SetDebugLogging | Func::FreeInstance | Func::Reset => ALIVE,
+            Func::SetDebugLogging => ALIVE,
+            // not while an asynchronous step runs (FMI 2.0 section 4.2.4)
+            Func::FreeInstance | Func::Reset => ALIVE & !STEP_IN_PROGRESS,
             Func::Instantiate => START_AND_END,
             Func::SetupExperiment | Func::EnterInitializationMode => INSTANTIATED,
             Func::ExitInitializationMode => INIT,
@@ -284,9 +291,7 @@ impl Func {
             | Func::GetRealStatus
             | Func::GetIntegerStatus
             | Func::GetBooleanStatus
-            | Func::GetStringStatus => {
-                STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | STEP_CANCELED | TERMINATED
-            }
+            | Func::GetStringStatus => STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
         }
     }
 }
@@ -330,7 +335,8 @@ pub struct Instance<M: Model> {
     model: M,
     layer: LayerState,
     guid: String,
-    index: HashMap<u32, usize>,
+    /// (value reference, row of the table), sorted by value reference.
+    index: Vec<(u32, usize)>,
     log: LogSink,
     enabled: [bool; CATEGORIES.len()],
     snapshots: Vec<Box<Snapshot<M>>>,
@@ -341,11 +347,12 @@ impl<M: Model> Instance<M> {
     /// category is enabled; otherwise only the status categories (warnings, discards, errors)
     /// are, and `logCalls` is off.
     pub fn new(log: LogSink, logging_on: bool) -> Self {
-        let index = M::variables()
+        let mut index: Vec<(u32, usize)> = M::variables()
             .iter()
             .enumerate()
             .map(|(i, v)| (v.value_reference, i))
             .collect();
+        index.sort_unstable();
         let mut enabled = [true; CATEGORIES.len()];
         enabled[Category::Calls as usize] = logging_on;
         Self {
@@ -494,11 +501,16 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2ExitInitializationMode`: [`Model::initialize`]; on error the instance stays in
-    /// initialization mode, unchanged.
+    /// `fmi2ExitInitializationMode`: [`Model::initialize`]; on error, or when a Real output of
+    /// the initialized model is not finite, the instance stays in initialization mode, unchanged.
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         let mut model = self.model.clone();
         model.initialize(self.layer.start_time)?;
+        if let Some((name, y)) = Self::non_finite_output(&model) {
+            return Err(FmiError::error(format!(
+                "the parameters and inputs give output {name} = {y} at the start; initialization is refused and the instance stays in initialization mode"
+            )));
+        }
         self.model = model;
         self.layer.time = self.layer.start_time;
         self.layer.state = FmiState::StepComplete;
@@ -521,9 +533,9 @@ impl<M: Model> Instance<M> {
 
     fn lookup(&self, vr: u32) -> FmiResult<&'static Variable> {
         self.index
-            .get(&vr)
-            .map(|&i| &M::variables()[i])
-            .ok_or_else(|| FmiError::error(format!("unknown value reference {vr}")))
+            .binary_search_by_key(&vr, |&(r, _)| r)
+            .map(|k| &M::variables()[self.index[k].1])
+            .map_err(|_| FmiError::error(format!("unknown value reference {vr}")))
     }
 
     fn lookup_typed(&self, vr: u32, ty: VarType) -> FmiResult<&'static Variable> {
@@ -596,16 +608,25 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Apply `set` to every value on the model, all or nothing: with more than one value the
-    /// changes are made on a copy that replaces the model only when all succeed.
+    /// Apply `set` to every value on the model, all or nothing: with more than one value, some
+    /// of them parameters, the changes are made on a copy that replaces the model only when all
+    /// succeed.
     fn apply_all<T: Copy>(
         &mut self,
         vrs: &[u32],
         values: &[T],
         set: impl Fn(&mut M, u32, T) -> crate::ModelResult<()>,
     ) -> FmiResult {
-        if vrs.len() == 1 {
-            set(&mut self.model, vrs[0], values[0])?;
+        // One value, or only inputs (which `Model` may not refuse once the table's checks
+        // passed): set in place, no copy — the path of every communication step.
+        let only_inputs = vrs.iter().all(|&vr| {
+            self.lookup(vr)
+                .is_ok_and(|v| v.causality == Causality::Input)
+        });
+        if vrs.len() == 1 || only_inputs {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                set(&mut self.model, vr, x)?;
+            }
             return Ok(());
         }
         let mut model = self.model.clone();
@@ -619,41 +640,39 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`: fills `out` only when every value reference is valid.
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
-        let mut vals = Vec::with_capacity(vrs.len());
         for &vr in vrs {
-            let v = self.lookup_typed(vr, VarType::Real)?;
-            self.check_readable(v)?;
-            vals.push(self.model.get_real(vr).map_err(|e| with_name(v, e))?);
+            self.check_readable(self.lookup_typed(vr, VarType::Real)?)?;
         }
-        out.copy_from_slice(&vals);
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let v = self.lookup(vr)?;
+            *o = self.model.get_real(vr).map_err(|e| with_name(v, e))?;
+        }
         Ok(())
     }
 
     /// `fmi2GetInteger`.
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
-        let mut vals = Vec::with_capacity(vrs.len());
         for &vr in vrs {
-            let v = self.lookup_typed(vr, VarType::Integer)?;
-            self.check_readable(v)?;
-            vals.push(self.model.get_integer(vr).map_err(|e| with_name(v, e))?);
+            self.check_readable(self.lookup_typed(vr, VarType::Integer)?)?;
         }
-        out.copy_from_slice(&vals);
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let v = self.lookup(vr)?;
+            *o = self.model.get_integer(vr).map_err(|e| with_name(v, e))?;
+        }
         Ok(())
     }
 
     /// `fmi2GetBoolean`: `true` is written as 1, `false` as 0.
     pub fn get_boolean(&self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
-        let mut vals = Vec::with_capacity(vrs.len());
         for &vr in vrs {
-            let v = self.lookup_typed(vr, VarType::Boolean)?;
-            self.check_readable(v)?;
-            vals.push(i32::from(
-                self.model.get_boolean(vr).map_err(|e| with_name(v, e))?,
-            ));
+            self.check_readable(self.lookup_typed(vr, VarType::Boolean)?)?;
         }
-        out.copy_from_slice(&vals);
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let v = self.lookup(vr)?;
+            *o = i32::from(self.model.get_boolean(vr).map_err(|e| with_name(v, e))?);
+        }
         Ok(())
     }
 
@@ -846,24 +865,37 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        let mut model = self.model.clone();
-        match model.do_step(t, h) {
+        // The model leaves itself unchanged when it refuses a step (the contract of
+        // `Model::do_step`), so no copy is needed on this hot path.
+        match self.model.do_step(t, h) {
             Ok(()) => {
-                self.model = model;
                 self.layer.time = t + h;
                 self.layer.last_step = Status::Ok;
                 Ok(())
             }
             Err(e) => {
                 let e = FmiError::from(e);
-                self.layer.last_step = e.status;
-                self.layer.state = match e.status {
-                    Status::Discard => FmiState::StepFailed,
-                    _ => FmiState::Error,
-                };
+                // A refused step (fmi2Error) changes nothing and the instance goes on; a step the
+                // model could not complete (fmi2Discard) ends in StepFailed, as the standard says.
+                if e.status == Status::Discard {
+                    self.layer.last_step = e.status;
+                    self.layer.state = FmiState::StepFailed;
+                }
                 Err(e)
             }
         }
+    }
+
+    /// The first Real output of `model` that is not finite, with its value: a step that
+    /// overflows is refused rather than handing NaN or infinity to the importer.
+    fn non_finite_output(model: &M) -> Option<(&'static str, f64)> {
+        M::variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.kind.var_type() == VarType::Real)
+            .find_map(|v| match model.get_real(v.value_reference) {
+                Ok(y) if !y.is_finite() => Some((v.name, y)),
+                _ => None,
+            })
     }
 
     /// `fmi2GetStatus`: only `fmi2DoStepStatus` is answered (with the status of the last
@@ -1158,7 +1190,7 @@ pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapsh
     }
     let code = r.u8("state")?;
     let state = FmiState::from_code(code)
-        .filter(|s| s.bit() & READABLE != 0)
+        .filter(|s| s.bit() & SNAPSHOT_STATES != 0)
         .ok_or_else(|| format!("serialized FMU state has an invalid state code {code}"))?;
     let time = r.f64("time")?;
     let start_time = r.f64("start time")?;

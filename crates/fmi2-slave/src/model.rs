@@ -69,7 +69,8 @@ pub trait Model: Clone + Send + 'static {
     /// Value of a Real variable (any causality). `vr` is a Real of the table.
     fn get_real(&self, vr: u32) -> ModelResult<f64>;
     /// Set a Real parameter or input. `vr` is a settable Real of the table, `value` is finite and
-    /// within the table's bounds.
+    /// within the table's bounds. Setting an input must not fail for such a value: the layer
+    /// sets several inputs in place, without a copy to fall back on.
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
 
     /// Value of an Integer variable.
@@ -104,7 +105,10 @@ pub trait Model: Clone + Send + 'static {
     fn initialize(&mut self, start_time: f64) -> ModelResult<()>;
 
     /// `fmi2DoStep`: advance the model from time `t` by `h` seconds (finite, > 0) with the inputs
-    /// held, or ramped where input derivatives were set. After it, outputs describe `t + h`.
+    /// held, or ramped where input derivatives were set. After it, outputs describe `t + h` and
+    /// are finite. A step that would make any output non-finite, or that the model cannot take,
+    /// returns `Err` with the model unchanged (`Severity::Error`: the instance goes on) or
+    /// `Severity::Discard` (the instance moves to StepFailed).
     fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()>;
 
     /// `fmi2SetRealInputDerivatives`: the `order`-th time derivative of input `vr` over the next
