@@ -699,3 +699,38 @@ fn every_invalid_parameter_is_named() {
     assert!(sim.step(0.0).is_err() && sim.step(f64::NAN).is_err() && sim.step(-1.0).is_err());
     assert_eq!(sim.time(), 0.0);
 }
+
+#[test]
+fn extreme_parameters_and_steps_are_refused_not_hung() {
+    // Valid one by one, but the chain they make is beyond double precision: refused when built.
+    let d = Parameters::default();
+    for p in [
+        Parameters { j_5p: 1e-300, ..d },
+        Parameters { k_hss: 1e300, ..d },
+        Parameters {
+            j_rotor: 1e300,
+            j_gen: 1e-300,
+            ..d
+        },
+    ] {
+        let err = Drivetrain::new(p).expect_err("an unresolvable chain");
+        assert!(!err.to_string().is_empty());
+    }
+    // Steps longer than the solver takes are refused with the state unchanged.
+    for solver in [SolverKind::Exact, SolverKind::Rk4] {
+        let mut sim = Drivetrain::new(Parameters { solver, ..d }).unwrap();
+        sim.set_inputs(768.7e3, RATED_Q2).unwrap();
+        sim.step(1e-3).unwrap();
+        let before = sim.state();
+        let err = sim.step(1e300).unwrap_err();
+        assert!(matches!(err, gearbox::Error::StepTooLong { .. }), "{err}");
+        assert_eq!(sim.state(), before);
+        assert_eq!(sim.time(), 1e-3);
+    }
+    // A ramp that overflows within the step is refused too.
+    let mut sim = Drivetrain::new(d).unwrap();
+    sim.set_input_slopes(f64::MAX, 0.0).unwrap();
+    let err = sim.step(10.0).unwrap_err();
+    assert!(matches!(err, gearbox::Error::NonFinite { .. }), "{err}");
+    assert_eq!(sim.inputs(), [0.0, 0.0]);
+}
