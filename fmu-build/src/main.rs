@@ -6,10 +6,16 @@
 //! - `--only <crate>`: package only that crate;
 //! - `--check-committed`: fail when a committed `modelDescription.xml` differs from the table;
 //! - `--update-committed`: rewrite the committed files from the table.
+//!
+//! After the FMUs it writes the co-simulation system of `src/system.rs` as
+//! `target/fmu/OspSystemStructure.xml` (libcosim) and `target/fmu/Drivetrain.ssp` (SSP 1.0,
+//! fmpy) and reads both back.
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+
+mod system;
 
 use fmi2_slave::{
     check_table, documentation_html, guid, model_description_xml, Model, EXPORTED_FUNCTIONS,
@@ -54,7 +60,10 @@ impl Fmu {
 /// The FMUs of the workspace.
 fn fmus() -> Vec<Fmu> {
     vec![
-        Fmu::of::<gearbox::fmi2::GearboxFmu>("gearbox", Some("modelDescription/modelDescription.xml")),
+        Fmu::of::<gearbox::fmi2::GearboxFmu>(
+            "gearbox",
+            Some("modelDescription/modelDescription.xml"),
+        ),
         Fmu::of::<rotor::fmi2::RotorFmu>("rotor-fmu", None),
         Fmu::of::<generator::fmi2::GeneratorFmu>("generator-fmu", None),
     ]
@@ -305,7 +314,10 @@ fn run() -> Result {
     let all = fmus();
     let selected: Vec<&Fmu> = all
         .iter()
-        .filter(|f| only.as_deref().map_or(true, |o| o == f.crate_name))
+        .filter(|f| match only.as_deref() {
+            Some(o) => o == f.crate_name,
+            None => true,
+        })
         .collect();
     if selected.is_empty() {
         return Err(format!("no FMU crate named {}", only.unwrap_or_default()));
@@ -318,6 +330,14 @@ fn run() -> Result {
         let path = package(&root, fmu)?;
         println!("{}: {} ({})", fmu.crate_name, path.display(), (fmu.guid)());
     }
+    if check || update {
+        return system::SYSTEM.check();
+    }
+    // The system files embed or reference every FMU: write them when all are packaged (with
+    // `--only`, the others from an earlier run).
+    let out_dir = target_dir(&root).join("fmu");
+    let (osp, ssp) = system::package(&system::SYSTEM, &out_dir)?;
+    println!("system: {} and {}", osp.display(), ssp.display());
     Ok(())
 }
 

@@ -279,15 +279,22 @@ def test_step_gust_torque_response(operating_point, companions):
     dq1_expected = q1(v1, w0) - q1(V_STEADY, w0)
     assert dq1 > 0
     assert dq1 == pytest.approx(dq1_expected, rel=1e-3)
-    # M rises; its mean over the first half second follows the rigid-body split: the sun shaft
-    # accelerates the downstream inertia, dM = J_B i_p dQ1 / (J_A + J_B i_p^2)
+    # M rises, by the order of dQ1/i_p but well below it: at first the sun shaft only
+    # accelerates the downstream inertia, dM = J_B i_p dQ1 / (J_A + J_B i_p^2) (rigid split)
     after = (t > t0) & (t <= t0 + 0.5)
-    dm = r["gearbox.M"][after].mean() - r["gearbox.M"][before].mean()
+    m_before = r["gearbox.M"][before].mean()
+    dm = r["gearbox.M"][after].mean() - m_before
     j_a, j_b = _rigid_split(g)
-    dm_rigid = j_b * g["i_p"] * dq1_expected / (j_a + j_b * g["i_p"] ** 2)
+    j_tot = j_a + j_b * g["i_p"] ** 2
+    dm_rigid = j_b * g["i_p"] * dq1_expected / j_tot
+    assert r["gearbox.M"][before].std() < 1e-3 * m_before  # settled before the gust
     assert dm > 0
-    assert 0.05 < dm / (dq1 / g["i_p"]) < 1.0  # the order of dQ1/i_p, and below it
-    assert dm == pytest.approx(dm_rigid, rel=0.2)
+    assert 0.05 < dm / (dq1 / g["i_p"]) < 1.0
+    assert dm == pytest.approx(dm_rigid, rel=0.3)
+    # ... and, as Q2 follows the speed, M tracks the quasi-static torque of the rigid chain under
+    # the present torques, M_qs = (J_B i_p Q1 + J_A i_2 i_3 Q2) / J_tot, about which it vibrates
+    m_qs = (j_b * g["i_p"] * r["rotor.Q1"] + j_a * g["i_2"] * g["i_3"] * r["generator.Q2"]) / j_tot
+    assert abs(r["gearbox.M"][after].mean() - m_qs[after].mean()) < 0.05 * dm
 
 
 # ---------------------------------------------------------------------------------------------
