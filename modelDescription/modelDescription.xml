@@ -1,7 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Gearbox" guid="{2bb0ed45-7e4f-a540-d926-6401ea3943cf}" description="Torsional dynamics of a 1.5 MW wind-turbine drive train with a flexible sun-gear shaft: one planetary and two parallel stages, full 8-DOF chain or two-mass model, exact (matrix-exponential) or RK4 integration. Inputs Q1 (rotor torque) and Q2 (generator torque); outputs the dynamic transmission error, sun-shaft torque and acceleration, and the shaft speeds." author="Gearbox developers" version="0.1.0" generationTool="fmi2-slave" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Gearbox" guid="{336e2741-aa1f-e3d9-f5fb-e86cdc1bff34}" description="Torsional dynamics of a 1.5 MW wind-turbine drive train with a flexible sun-gear shaft: one planetary and two parallel stages, full 8-DOF chain or two-mass model, exact (matrix-exponential) or RK4 integration. Inputs Q1 (rotor torque) and Q2 (generator torque); outputs the dynamic transmission error, sun-shaft torque and acceleration, and the shaft speeds." author="Gearbox developers" version="0.1.0" generationTool="fmi2-slave" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Gearbox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
@@ -49,10 +52,10 @@
   <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="Q1" valueReference="1" description="Aerodynamic torque on the rotor (main shaft), positive driving" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+      <Real unit="N.m" min="-1000000000000.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="Q2" valueReference="2" description="Generator electromagnetic torque on the high-speed shaft, positive braking" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+      <Real unit="N.m" min="-1000000000000.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="delta" valueReference="10" description="Dynamic transmission error theta_gen - N*theta_rotor at the generator shaft (eq. 19)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
@@ -193,16 +196,16 @@
       <Real unit="m" min="0.0" start="0.06"/>
     </ScalarVariable>
     <ScalarVariable name="i_p" valueReference="200" description="Planetary ratio 1 + z_ring/z_sun, carrier to sun (eq. 10)" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real min="1.0"/>
+      <Real unit="1" min="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="i_2" valueReference="201" description="Stage-2 ratio z_4/z_4p (eq. 11)" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real min="1.0"/>
+      <Real unit="1" min="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="i_3" valueReference="202" description="Stage-3 ratio z_5/z_5p (eq. 11)" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real min="1.0"/>
+      <Real unit="1" min="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="N" valueReference="203" description="Total ratio i_p*i_2*i_3, rotor to generator" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real min="1.0"/>
+      <Real unit="1" min="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="k_s_effective" valueReference="204" description="Sun-shaft stiffness in use: k_s, or eq. 2 of the geometry when k_s_from_geometry" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N.m/rad" min="0.0"/>

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set up a fresh machine and build every FMU into target/fmu/. Safe to run again.
-#   - Debian packages: libclang (for fmi-sys' bindgen), valgrind (memory checks)
+#   - Debian packages: libclang (for fmi-sys' bindgen), valgrind, gcc and unzip (robustness checks)
+#   - cargo-fuzz (libFuzzer driver for the fuzz targets in fuzz/)
 #   - Python venv .venv with the pinned test requirements (fmpy, libcosimpy, pytest, ...)
 #   - cargo build of the workspace and the FMU archives by fmu-build
 set -euo pipefail
@@ -13,6 +14,8 @@ if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1 && ! ldconfig -p | gre
   packages+=(libclang-dev)
 fi
 command -v valgrind >/dev/null 2>&1 || packages+=(valgrind)
+command -v gcc >/dev/null 2>&1 || packages+=(gcc)
+command -v unzip >/dev/null 2>&1 || packages+=(unzip)
 command -v python3 >/dev/null 2>&1 || packages+=(python3 python3-venv)
 if [ ${#packages[@]} -gt 0 ]; then
   echo "setup: installing ${packages[*]}"
@@ -28,6 +31,10 @@ if ! .venv/bin/python -c 'import sys; sys.exit(0 if open(".venv/.requirements").
   cp tests/python/requirements.txt .venv/.requirements
 fi
 
+if ! command -v cargo-fuzz >/dev/null 2>&1; then
+  cargo install cargo-fuzz --locked
+fi
+
 cargo build --release --workspace --all-targets
 cargo run --release -p fmu-build
-echo "setup: FMUs in target/fmu/: $(ls target/fmu/*.fmu | xargs -n1 basename | tr '\n' ' ')"
+echo "setup: built $(cd target/fmu && ls | tr '\n' ' ')in target/fmu/"

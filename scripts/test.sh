@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Run every check: formatting, lints, the Rust tests and the Python tests against the built FMUs.
+# Run every check: formatting, lints, the Rust tests, the Python tests against the built FMUs,
+# the paper figures on a short horizon, and the robustness checks (valgrind, RSS, short fuzz runs).
 # Run scripts/setup.sh first (it builds target/fmu/*.fmu and the .venv).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,3 +19,5 @@ echo "== paper figures on a short horizon"
 figs=$(mktemp -d)
 .venv/bin/python examples/paper_figures.py --stop-time 0.2 --out "$figs"
 rm -rf "$figs"
+echo "== robustness: valgrind, instantiate/free cycles, fuzzing"
+./scripts/robustness.sh

@@ -32,8 +32,9 @@ pub enum Error {
         /// The longest step the solver takes [s].
         limit: f64,
     },
-    /// A step whose result is not finite; the state is left as it was.
-    NonFinite {
+    /// A step whose result leaves the range of the model (|state| ≤ [`STATE_LIMIT`], |Q| ≤
+    /// [`INPUT_LIMIT`]); the state is left as it was.
+    OutOfRange {
         /// The step [s].
         h: f64,
     },
@@ -45,15 +46,18 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Parameter(e) => e.fmt(f),
-            Error::Input { name, value } => write!(f, "{name} = {value} must be finite"),
+            Error::Input { name, value } => write!(
+                f,
+                "{name} = {value} must be finite and within ±{INPUT_LIMIT:e} (N.m, or N.m/s for a slope)"
+            ),
             Error::StepSize(h) => write!(f, "step size h = {h} s must be finite and > 0"),
             Error::StepTooLong { h, limit } => write!(
                 f,
                 "step size h = {h} s is longer than the {limit:e} s this solver takes for the chain's fastest mode"
             ),
-            Error::NonFinite { h } => write!(
+            Error::OutOfRange { h } => write!(
                 f,
-                "the step of h = {h} s gives a non-finite state (inputs or parameters out of range); the state is unchanged"
+                "the step of h = {h} s would leave the model's range (|state| <= {STATE_LIMIT:e}, |Q| <= {INPUT_LIMIT:e} N.m); the state is unchanged"
             ),
             Error::State(why) => write!(f, "invalid state: {why}"),
         }
@@ -255,8 +259,10 @@ impl Drivetrain {
         }
         let (u, du) = (self.inputs(), self.input_slopes());
         let u_end = [u[0] + du[0] * h, u[1] + du[1] * h];
-        if !(self.scratch.iter().all(|x| x.is_finite()) && u_end.iter().all(|x| x.is_finite())) {
-            return Err(Error::NonFinite { h });
+        // Within these ranges every output is finite (NaN fails the comparisons too).
+        let state_ok = self.scratch.iter().all(|x| x.abs() <= STATE_LIMIT);
+        if !(state_ok && u_end.iter().all(|x| x.abs() <= INPUT_LIMIT)) {
+            return Err(Error::OutOfRange { h });
         }
         self.z.rows_mut(0, nx).copy_from(&self.scratch);
         self.z[nx] = u_end[0];
@@ -301,8 +307,15 @@ impl Drivetrain {
     }
 }
 
+/// Largest input torque magnitude [N·m] (and slope magnitude [N·m/s]) the model accepts, far
+/// beyond any drive train; it keeps every output finite.
+pub const INPUT_LIMIT: f64 = 1e12;
+
+/// Largest magnitude of a state entry (angles, speeds) a step may produce.
+pub const STATE_LIMIT: f64 = 1e100;
+
 fn check_input(name: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() {
+    if value.abs() <= INPUT_LIMIT {
         Ok(())
     } else {
         Err(Error::Input { name, value })

@@ -75,8 +75,7 @@ fn table_is_consistent_and_holds_the_contract() {
     for v in vars {
         assert!(!v.description.is_empty(), "{} has no description", v.name);
         if let Kind::Real { unit, .. } = v.kind {
-            let ratio = matches!(v.name, "i_p" | "i_2" | "i_3" | "N");
-            assert!(unit.is_some() || ratio, "{} has no unit", v.name);
+            assert!(unit.is_some(), "{} has no unit", v.name);
         }
     }
 }

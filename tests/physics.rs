@@ -727,10 +727,12 @@ fn extreme_parameters_and_steps_are_refused_not_hung() {
         assert_eq!(sim.state(), before);
         assert_eq!(sim.time(), 1e-3);
     }
-    // A ramp that overflows within the step is refused too.
+    // A ramp that leaves the input range within the step is refused too, and so are inputs
+    // beyond it (they could make outputs overflow).
     let mut sim = Drivetrain::new(d).unwrap();
-    sim.set_input_slopes(f64::MAX, 0.0).unwrap();
+    sim.set_input_slopes(1e12, 0.0).unwrap();
     let err = sim.step(10.0).unwrap_err();
-    assert!(matches!(err, gearbox::Error::NonFinite { .. }), "{err}");
+    assert!(matches!(err, gearbox::Error::OutOfRange { .. }), "{err}");
     assert_eq!(sim.inputs(), [0.0, 0.0]);
+    assert!(sim.set_inputs(1e13, 0.0).is_err() && sim.set_input_slopes(0.0, -1e13).is_err());
 }

@@ -368,10 +368,11 @@ impl Model for GearboxFmu {
                 ["Q1", "Q2"][i]
             )));
         }
-        if !value.is_finite() {
+        if !(value.abs() <= crate::drivetrain::INPUT_LIMIT) {
             return Err(ModelError::error(format!(
-                "der({}) = {value} must be finite",
-                ["Q1", "Q2"][i]
+                "der({}) = {value} must be finite and within ±{:e} N.m/s",
+                ["Q1", "Q2"][i],
+                crate::drivetrain::INPUT_LIMIT
             )));
         }
         match &mut self.sim {

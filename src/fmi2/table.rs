@@ -1,8 +1,11 @@
 //! The variable table of `Gearbox.fmu`: one row per variable, the single source of value
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
-//! The names are the contract of `docs/interface.md`; value references never change once released.
+//! The names are a contract that system files and scripts rely on (the README lists them); they
+//! and the value references never change once released.
 
 use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition};
+
+use crate::drivetrain::INPUT_LIMIT;
 
 const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
     Kind::Real {
@@ -23,7 +26,7 @@ const fn real_calc(unit: &'static str, min: Option<f64>) -> Kind {
 const fn ratio() -> Kind {
     Kind::Real {
         start: None,
-        unit: None,
+        unit: Some("1"),
         min: Some(1.0),
         max: None,
     }
@@ -42,9 +45,9 @@ const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 
 fmi2_slave::variable_table! {
-    Q1 = 1, "Q1", real(0.0, "N.m", None, None), Input, Continuous, None,
+    Q1 = 1, "Q1", real(0.0, "N.m", Some(-INPUT_LIMIT), Some(INPUT_LIMIT)), Input, Continuous, None,
         "Aerodynamic torque on the rotor (main shaft), positive driving", [];
-    Q2 = 2, "Q2", real(0.0, "N.m", None, None), Input, Continuous, None,
+    Q2 = 2, "Q2", real(0.0, "N.m", Some(-INPUT_LIMIT), Some(INPUT_LIMIT)), Input, Continuous, None,
         "Generator electromagnetic torque on the high-speed shaft, positive braking", [];
 
     Delta = 10, "delta", real_calc("rad", None), Output, Continuous, CALC,
@@ -169,6 +172,7 @@ macro_rules! unit {
 
 /// The units the table uses, with their SI base-unit exponents.
 pub static UNITS: &[UnitDefinition] = &[
+    unit!("1", kg = 0, m = 0, s = 0, rad = 0),
     unit!("N.m", kg = 1, m = 2, s = -2, rad = 0),
     unit!("rad", kg = 0, m = 0, s = 0, rad = 1),
     unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1),
@@ -191,10 +195,29 @@ pub fn markdown() -> String {
         "| name | causality | type | start | unit | description |\n|---|---|---|---|---|---|\n",
     );
     for v in VARIABLES {
-        let (ty, start, unit) = match v.kind {
-            Kind::Real { start, unit, .. } => ("Real", start.map(|s| format!("{s}")), unit),
-            Kind::Integer { start, .. } => ("Integer", start.map(|s| s.to_string()), None),
-            Kind::Boolean { start } => ("Boolean", start.map(|s| s.to_string()), None),
+        let text = |x: Option<String>| x.unwrap_or_else(|| "–".into());
+        let num = |x: f64| {
+            if x != 0.0 && x.abs() >= 1e6 {
+                format!("{x:e}")
+            } else {
+                format!("{x}")
+            }
+        };
+        let (ty, start, unit, min, max) = match v.kind {
+            Kind::Real {
+                start,
+                unit,
+                min,
+                max,
+            } => ("Real", start.map(num), unit, min.map(num), max.map(num)),
+            Kind::Integer { start, min, max } => (
+                "Integer",
+                start.map(|s| s.to_string()),
+                None,
+                min.map(|m| m.to_string()),
+                max.map(|m| m.to_string()),
+            ),
+            Kind::Boolean { start } => ("Boolean", start.map(|s| s.to_string()), None, None, None),
         };
         let causality = match v.causality {
             Causality::Parameter => "parameter",
@@ -205,10 +228,12 @@ pub fn markdown() -> String {
         };
         let _ = writeln!(
             out,
-            "| `{}` | {causality} | {ty} | {} | {} | {} |",
+            "| `{}` | {causality} | {ty} | {} | {} | {} | {} | {} |",
             v.name,
-            start.unwrap_or_else(|| "–".into()),
+            text(start),
             unit.unwrap_or("–"),
+            text(min),
+            text(max),
             v.description
         );
     }

@@ -48,7 +48,7 @@ fmi2_slave::variable_table! {
         "Cut-in speed of the variable-speed law: zero torque below it", [];
     Tau = 106, "tau", real(0.0, "s", POS, None), Parameter, Fixed, None,
         "Time constant of the first-order torque lag (0 = no lag)", [];
-    Efficiency = 107, "efficiency", Kind::Real { start: Some(1.0), unit: None, min: Some(0.0), max: Some(1.0) }, Parameter, Fixed, None,
+    Efficiency = 107, "efficiency", Kind::Real { start: Some(1.0), unit: Some("1"), min: Some(0.0), max: Some(1.0) }, Parameter, Fixed, None,
         "Electrical efficiency in P_el = efficiency*Q2*omega_gen (1: losses neglected); must be > 0", [];
 
     TRated = 200, "T_rated", real_calc("N.m"), CalculatedParameter, Fixed, CALC,
@@ -74,6 +74,7 @@ macro_rules! unit {
 
 /// The units the table uses, with their SI base-unit exponents.
 pub static UNITS: &[UnitDefinition] = &[
+    unit!("1", kg = 0, m = 0, s = 0, rad = 0, factor = 1.0),
     unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1, factor = 1.0),
     unit!(
         "rpm",

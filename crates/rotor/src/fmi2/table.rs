@@ -15,7 +15,7 @@ const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>
 const fn real1(start: f64, min: Option<f64>, max: Option<f64>) -> Kind {
     Kind::Real {
         start: Some(start),
-        unit: None,
+        unit: Some("1"),
         min,
         max,
     }
@@ -57,7 +57,7 @@ fmi2_slave::variable_table! {
         "Aerodynamic power Q1*omega", [V, Omega, Pitch];
     Thrust = 12, "thrust", real_calc(Some("N"), None), Output, Continuous, CALC,
         "Rotor thrust along the shaft", [V, Omega, Pitch];
-    Tsr = 13, "tsr", real_calc(None, None), Output, Continuous, CALC,
+    Tsr = 13, "tsr", real_calc(Some("1"), None), Output, Continuous, CALC,
         "Tip-speed ratio omega*R/v (0 when v = 0, where it is undefined)", [V, Omega, Pitch];
     BemConverged = 14, "bem_converged", Kind::Boolean { start: None }, Output, Discrete, CALC,
         "False when the BEM iteration hit bem_max_iterations at some element: the outputs then use the last iterate (a warning, not an error)", [V, Omega, Pitch];
@@ -117,6 +117,7 @@ macro_rules! unit {
 
 /// The units the table uses, with their SI base-unit exponents.
 pub static UNITS: &[UnitDefinition] = &[
+    unit!("1", kg = 0, m = 0, s = 0, rad = 0),
     unit!("m/s", kg = 0, m = 1, s = -1, rad = 0),
     unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1),
     unit!("rad", kg = 0, m = 0, s = 0, rad = 1),
