@@ -155,36 +155,21 @@ fmi2_slave::variable_table! {
         "Natural frequency 8 (eq. 25); 0 for the two-mass model", [];
 }
 
-macro_rules! unit {
-    ($name:literal, kg = $kg:expr, m = $m:expr, s = $s:expr, rad = $rad:expr) => {
-        UnitDefinition {
-            name: $name,
-            kg: $kg,
-            m: $m,
-            s: $s,
-            a: 0,
-            k: 0,
-            rad: $rad,
-            factor: 1.0,
-        }
-    };
-}
-
 /// The units the table uses, with their SI base-unit exponents.
 pub static UNITS: &[UnitDefinition] = &[
-    unit!("1", kg = 0, m = 0, s = 0, rad = 0),
-    unit!("N.m", kg = 1, m = 2, s = -2, rad = 0),
-    unit!("rad", kg = 0, m = 0, s = 0, rad = 1),
-    unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1),
-    unit!("rad/s2", kg = 0, m = 0, s = -2, rad = 1),
-    unit!("s", kg = 0, m = 0, s = 1, rad = 0),
-    unit!("m", kg = 0, m = 1, s = 0, rad = 0),
-    unit!("kg", kg = 1, m = 0, s = 0, rad = 0),
-    unit!("kg.m2", kg = 1, m = 2, s = 0, rad = 0),
-    unit!("N.m/rad", kg = 1, m = 2, s = -2, rad = -1),
-    unit!("N/m", kg = 1, m = 0, s = -2, rad = 0),
-    unit!("Pa", kg = 1, m = -1, s = -2, rad = 0),
-    unit!("Hz", kg = 0, m = 0, s = -1, rad = 0),
+    UnitDefinition::si("1", 0, 0, 0, 0),
+    UnitDefinition::si("N.m", 1, 2, -2, 0),
+    UnitDefinition::si("rad", 0, 0, 0, 1),
+    UnitDefinition::si("rad/s", 0, 0, -1, 1),
+    UnitDefinition::si("rad/s2", 0, 0, -2, 1),
+    UnitDefinition::si("s", 0, 0, 1, 0),
+    UnitDefinition::si("m", 0, 1, 0, 0),
+    UnitDefinition::si("kg", 1, 0, 0, 0),
+    UnitDefinition::si("kg.m2", 1, 2, 0, 0),
+    UnitDefinition::si("N.m/rad", 1, 2, -2, -1),
+    UnitDefinition::si("N/m", 1, 0, -2, 0),
+    UnitDefinition::si("Pa", 1, -1, -2, 0),
+    UnitDefinition::si("Hz", 0, 0, -1, 0),
 ];
 
 /// The variable table as a Markdown table (name, causality, type, start, unit, description), for

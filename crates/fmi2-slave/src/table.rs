@@ -141,6 +141,27 @@ pub struct UnitDefinition {
     pub factor: f64,
 }
 
+impl UnitDefinition {
+    /// A unit `kg^kg · m^m · s^s · rad^rad` times `factor` (no A or K).
+    pub const fn new(name: &'static str, kg: i32, m: i32, s: i32, rad: i32, factor: f64) -> Self {
+        Self {
+            name,
+            kg,
+            m,
+            s,
+            a: 0,
+            k: 0,
+            rad,
+            factor,
+        }
+    }
+
+    /// A coherent SI unit `kg^kg · m^m · s^s · rad^rad` (factor 1).
+    pub const fn si(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Self {
+        Self::new(name, kg, m, s, rad, 1.0)
+    }
+}
+
 /// `<DefaultExperiment>` of the model description.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DefaultExperiment {

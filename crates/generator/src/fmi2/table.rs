@@ -57,35 +57,13 @@ fmi2_slave::variable_table! {
         "Rated speed n_rated*2 pi/60", [];
 }
 
-macro_rules! unit {
-    ($name:literal, kg = $kg:expr, m = $m:expr, s = $s:expr, rad = $rad:expr, factor = $f:expr) => {
-        UnitDefinition {
-            name: $name,
-            kg: $kg,
-            m: $m,
-            s: $s,
-            a: 0,
-            k: 0,
-            rad: $rad,
-            factor: $f,
-        }
-    };
-}
-
 /// The units the table uses, with their SI base-unit exponents.
 pub static UNITS: &[UnitDefinition] = &[
-    unit!("1", kg = 0, m = 0, s = 0, rad = 0, factor = 1.0),
-    unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1, factor = 1.0),
-    unit!(
-        "rpm",
-        kg = 0,
-        m = 0,
-        s = -1,
-        rad = 1,
-        factor = std::f64::consts::PI / 30.0
-    ),
-    unit!("N.m", kg = 1, m = 2, s = -2, rad = 0, factor = 1.0),
-    unit!("N.m.s2/rad2", kg = 1, m = 2, s = 0, rad = -2, factor = 1.0),
-    unit!("W", kg = 1, m = 2, s = -3, rad = 0, factor = 1.0),
-    unit!("s", kg = 0, m = 0, s = 1, rad = 0, factor = 1.0),
+    UnitDefinition::si("1", 0, 0, 0, 0),
+    UnitDefinition::si("rad/s", 0, 0, -1, 1),
+    UnitDefinition::new("rpm", 0, 0, -1, 1, std::f64::consts::PI / 30.0),
+    UnitDefinition::si("N.m", 1, 2, -2, 0),
+    UnitDefinition::si("N.m.s2/rad2", 1, 2, 0, -2),
+    UnitDefinition::si("W", 1, 2, -3, 0),
+    UnitDefinition::si("s", 0, 0, 1, 0),
 ];

@@ -100,32 +100,17 @@ fmi2_slave::variable_table! {
         "Swept area pi R^2", [];
 }
 
-macro_rules! unit {
-    ($name:literal, kg = $kg:expr, m = $m:expr, s = $s:expr, rad = $rad:expr) => {
-        UnitDefinition {
-            name: $name,
-            kg: $kg,
-            m: $m,
-            s: $s,
-            a: 0,
-            k: 0,
-            rad: $rad,
-            factor: 1.0,
-        }
-    };
-}
-
 /// The units the table uses, with their SI base-unit exponents.
 pub static UNITS: &[UnitDefinition] = &[
-    unit!("1", kg = 0, m = 0, s = 0, rad = 0),
-    unit!("m/s", kg = 0, m = 1, s = -1, rad = 0),
-    unit!("rad/s", kg = 0, m = 0, s = -1, rad = 1),
-    unit!("rad", kg = 0, m = 0, s = 0, rad = 1),
-    unit!("N.m", kg = 1, m = 2, s = -2, rad = 0),
-    unit!("W", kg = 1, m = 2, s = -3, rad = 0),
-    unit!("N", kg = 1, m = 1, s = -2, rad = 0),
-    unit!("m", kg = 0, m = 1, s = 0, rad = 0),
-    unit!("m2", kg = 0, m = 2, s = 0, rad = 0),
-    unit!("kg/m3", kg = 1, m = -3, s = 0, rad = 0),
-    unit!("1/rad2", kg = 0, m = 0, s = 0, rad = -2),
+    UnitDefinition::si("1", 0, 0, 0, 0),
+    UnitDefinition::si("m/s", 0, 1, -1, 0),
+    UnitDefinition::si("rad/s", 0, 0, -1, 1),
+    UnitDefinition::si("rad", 0, 0, 0, 1),
+    UnitDefinition::si("N.m", 1, 2, -2, 0),
+    UnitDefinition::si("W", 1, 2, -3, 0),
+    UnitDefinition::si("N", 1, 1, -2, 0),
+    UnitDefinition::si("m", 0, 1, 0, 0),
+    UnitDefinition::si("m2", 0, 2, 0, 0),
+    UnitDefinition::si("kg/m3", 1, -3, 0, 0),
+    UnitDefinition::si("1/rad2", 0, 0, 0, -2),
 ];
