@@ -83,6 +83,8 @@ pub struct Drivetrain {
     chain: Chain,
     system: StateSpace,
     rho: f64,
+    /// Longest step of the exact method [s] (see [`exact::max_step`]).
+    exact_limit: f64,
     /// z = [x, u, u̇]: the state followed by the inputs, the vector the exact step multiplies.
     z: DVector<f64>,
     scratch: DVector<f64>,
@@ -107,12 +109,14 @@ impl Drivetrain {
         let chain = Chain::from_parameters(&params);
         let system = StateSpace::new(&chain, params.beta)?;
         let rho = rk4::spectral_radius(&system, params.beta);
+        let exact_limit = exact::max_step(&system);
         let nx = system.states();
         let mut sim = Self {
             params,
             chain,
             system,
             rho,
+            exact_limit,
             z: DVector::zeros(nx + 4),
             scratch: DVector::zeros(nx),
             time: 0.0,
@@ -232,7 +236,7 @@ impl Drivetrain {
         let nx = self.system.states();
         match self.params.solver {
             SolverKind::Exact => {
-                let limit = exact::max_step(&self.system);
+                let limit = self.exact_limit;
                 if h > limit {
                     return Err(Error::StepTooLong { h, limit });
                 }

@@ -727,6 +727,16 @@ fn extreme_parameters_and_steps_are_refused_not_hung() {
         assert_eq!(sim.state(), before);
         assert_eq!(sim.time(), 1e-3);
     }
+    // Heavy damping makes the system matrix large: the exact step refuses what it cannot
+    // resolve instead of squaring without end, and takes what it can.
+    let mut sim = Drivetrain::new(Parameters { beta: 1e10, ..d }).unwrap();
+    assert!(matches!(
+        sim.step(1e-3),
+        Err(gearbox::Error::StepTooLong { .. })
+    ));
+    let mut sim = Drivetrain::new(Parameters { beta: 1e-2, ..d }).unwrap();
+    sim.set_inputs(768.7e3, RATED_Q2).unwrap();
+    sim.step(1e-3).unwrap();
     // A ramp that leaves the input range within the step is refused too, and so are inputs
     // beyond it (they could make outputs overflow).
     let mut sim = Drivetrain::new(d).unwrap();

@@ -21,13 +21,37 @@ pub struct Discretisation {
     pub g: DMatrix<f64>,
 }
 
-/// Largest phase ω_max h [rad] of the fastest mode over one exact step: about 1.6e8 periods.
-/// Beyond it the exponential would need more than ~30 squarings and accuracy is lost.
-pub const MAX_PHASE: f64 = 1e9;
+/// Largest 1-norm of the scaled augmented matrix over one step, ‖S A S⁻¹‖₁ h (for an undamped
+/// chain about ω_max h, some 1.6e8 periods of the fastest mode). Beyond it the exponential would
+/// need more than ~30 squarings and accuracy is lost; heavy damping (β ω² large) reaches it first.
+pub const MAX_NORM: f64 = 1e9;
 
-/// Longest step [s] the exact method takes for `system`.
+/// The power of two σ near ω_max by which positions are scaled.
+fn position_scale(system: &StateSpace) -> f64 {
+    2f64.powi(system.omega_max().max(1.0).log2().round() as i32)
+}
+
+/// Longest step [s] the exact method takes for `system`: [`MAX_NORM`] over the 1-norm of the
+/// scaled system matrix. Computed once per model, not per step.
 pub fn max_step(system: &StateSpace) -> f64 {
-    MAX_PHASE / system.omega_max().max(1.0)
+    let nx = system.states();
+    let n = system.dof;
+    let sigma = position_scale(system);
+    let scale = |i: usize| if i < n { sigma } else { 1.0 };
+    let norm = (0..nx)
+        .map(|j| {
+            (0..nx)
+                .map(|i| (system.a[(i, j)] * scale(i) / scale(j)).abs())
+                .sum::<f64>()
+        })
+        .fold(0.0, f64::max);
+    if norm.is_finite() && norm > 0.0 {
+        MAX_NORM / norm
+    } else if norm == 0.0 {
+        f64::INFINITY
+    } else {
+        0.0
+    }
 }
 
 impl Discretisation {
@@ -37,8 +61,7 @@ impl Discretisation {
         let n = system.dof;
         let nu = 2;
         let size = nx + 2 * nu;
-        let omega = system.omega_max().max(1.0);
-        let sigma = 2f64.powi(omega.log2().round() as i32);
+        let sigma = position_scale(system);
         let scale = |i: usize| if i < n { sigma } else { 1.0 };
         let mut z = DMatrix::zeros(size, size);
         for i in 0..nx {

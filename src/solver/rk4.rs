@@ -26,7 +26,7 @@ pub fn spectral_radius(system: &StateSpace, beta: f64) -> f64 {
 }
 
 /// Most RK4 sub-steps one communication step may take (a longer step is refused).
-pub const MAX_SUBSTEPS: usize = 1_000_000;
+pub const MAX_SUBSTEPS: usize = 100_000;
 
 /// Longest step [s] RK4 takes for spectral radius `rho` [1/s] within [`MAX_SUBSTEPS`].
 pub fn max_step(rho: f64) -> f64 {
