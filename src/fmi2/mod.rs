@@ -368,7 +368,7 @@ impl Model for GearboxFmu {
                 ["Q1", "Q2"][i]
             )));
         }
-        if !(value.abs() <= crate::drivetrain::INPUT_LIMIT) {
+        if !value.is_finite() || value.abs() > crate::drivetrain::INPUT_LIMIT {
             return Err(ModelError::error(format!(
                 "der({}) = {value} must be finite and within ±{:e} N.m/s",
                 ["Q1", "Q2"][i],
