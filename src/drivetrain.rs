@@ -264,11 +264,12 @@ impl Drivetrain {
         let (u, du) = (self.inputs(), self.input_slopes());
         let u_end = [u[0] + du[0] * h, u[1] + du[1] * h];
         // Within these ranges every output is finite (NaN fails the comparisons too).
-        let state_ok = self.scratch.iter().all(|x| x.abs() <= STATE_LIMIT);
-        if !(state_ok && u_end.iter().all(|x| x.abs() <= INPUT_LIMIT)) {
+        // A branch-free reduction (NaN compares false), so the check vectorises.
+        let in_range = |v: &[f64], limit: f64| v.iter().fold(true, |ok, x| ok & (x.abs() <= limit));
+        if !(in_range(self.scratch.as_slice(), STATE_LIMIT) && in_range(&u_end, INPUT_LIMIT)) {
             return Err(Error::OutOfRange { h });
         }
-        self.z.rows_mut(0, nx).copy_from(&self.scratch);
+        self.z.as_mut_slice()[..nx].copy_from_slice(self.scratch.as_slice());
         self.z[nx] = u_end[0];
         self.z[nx + 1] = u_end[1];
         self.time += h;

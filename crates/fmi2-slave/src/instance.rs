@@ -330,13 +330,60 @@ pub const STATE_FORMAT_VERSION: u32 = 1;
 /// stop-time-defined u8, stop time f64, last step status u8.
 const LAYER_BYTES: usize = 1 + 8 + 8 + 1 + 8 + 1;
 
+/// Value reference → row of the variable table: a direct array when the value references are
+/// small (the usual case), a sorted list otherwise.
+#[derive(Debug, Clone)]
+enum VrIndex {
+    /// `rows[vr]` is the row, or `u32::MAX` when `vr` is unknown.
+    Dense(Vec<u32>),
+    /// (value reference, row), sorted by value reference.
+    Sorted(Vec<(u32, usize)>),
+}
+
+impl VrIndex {
+    /// Largest value reference for which the direct array is used.
+    const DENSE_LIMIT: u32 = 1 << 16;
+
+    fn new(vars: &[Variable]) -> Self {
+        let max = vars.iter().map(|v| v.value_reference).max().unwrap_or(0);
+        if max < Self::DENSE_LIMIT {
+            let mut rows = vec![u32::MAX; max as usize + 1];
+            for (i, v) in vars.iter().enumerate() {
+                rows[v.value_reference as usize] = i as u32;
+            }
+            VrIndex::Dense(rows)
+        } else {
+            let mut pairs: Vec<(u32, usize)> = vars
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.value_reference, i))
+                .collect();
+            pairs.sort_unstable();
+            VrIndex::Sorted(pairs)
+        }
+    }
+
+    fn row(&self, vr: u32) -> Option<usize> {
+        match self {
+            VrIndex::Dense(rows) => rows
+                .get(vr as usize)
+                .filter(|&&r| r != u32::MAX)
+                .map(|&r| r as usize),
+            VrIndex::Sorted(pairs) => pairs
+                .binary_search_by_key(&vr, |&(r, _)| r)
+                .ok()
+                .map(|k| pairs[k].1),
+        }
+    }
+}
+
 /// One instance of model `M` with the FMI layer's state.
 pub struct Instance<M: Model> {
     model: M,
     layer: LayerState,
     guid: String,
-    /// (value reference, row of the table), sorted by value reference.
-    index: Vec<(u32, usize)>,
+    /// Value reference → row of the table.
+    index: VrIndex,
     log: LogSink,
     enabled: [bool; CATEGORIES.len()],
     snapshots: Vec<Box<Snapshot<M>>>,
@@ -347,12 +394,7 @@ impl<M: Model> Instance<M> {
     /// category is enabled; otherwise only the status categories (warnings, discards, errors)
     /// are, and `logCalls` is off.
     pub fn new(log: LogSink, logging_on: bool) -> Self {
-        let mut index: Vec<(u32, usize)> = M::variables()
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.value_reference, i))
-            .collect();
-        index.sort_unstable();
+        let index = VrIndex::new(M::variables());
         let mut enabled = [true; CATEGORIES.len()];
         enabled[Category::Calls as usize] = logging_on;
         Self {
@@ -533,9 +575,9 @@ impl<M: Model> Instance<M> {
 
     fn lookup(&self, vr: u32) -> FmiResult<&'static Variable> {
         self.index
-            .binary_search_by_key(&vr, |&(r, _)| r)
-            .map(|k| &M::variables()[self.index[k].1])
-            .map_err(|_| FmiError::error(format!("unknown value reference {vr}")))
+            .row(vr)
+            .map(|i| &M::variables()[i])
+            .ok_or_else(|| FmiError::error(format!("unknown value reference {vr}")))
     }
 
     fn lookup_typed(&self, vr: u32, ty: VarType) -> FmiResult<&'static Variable> {
@@ -649,7 +691,6 @@ impl<M: Model> Instance<M> {
         }
         Ok(())
     }
-
     /// `fmi2GetInteger`.
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
