@@ -744,9 +744,11 @@ impl<M: Model> Instance<M> {
                 return Err(FmiError::error(format!("{} = {x} is not finite", v.name)));
             }
             if let Kind::Real { min, max, unit, .. } = v.kind {
-                let unit = unit.map(|u| format!(" {u}")).unwrap_or_default();
+                // Formatted only for the message: this check runs on every communication step.
+                let unit = || unit.map(|u| format!(" {u}")).unwrap_or_default();
                 if let Some(min) = min {
                     if x < min {
+                        let unit = unit();
                         return Err(FmiError::error(format!(
                             "{} = {x}{unit} is below its minimum {min}{unit}",
                             v.name
@@ -755,6 +757,7 @@ impl<M: Model> Instance<M> {
                 }
                 if let Some(max) = max {
                     if x > max {
+                        let unit = unit();
                         return Err(FmiError::error(format!(
                             "{} = {x}{unit} is above its maximum {max}{unit}",
                             v.name
