@@ -173,7 +173,10 @@ fn main() {
         ("full model, exact, h = 10 ms", 2, 1e-2),
         ("two-mass, exact, h = 1 ms", 1, 1e-3),
     ] {
-        let n = 200_000;
+        let n: usize = std::env::var("ABI_BENCH_STEPS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(200_000);
         let params = Parameters {
             model: if model == 1 {
                 gearbox::ModelKind::TwoMass
