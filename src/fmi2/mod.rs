@@ -45,6 +45,20 @@ pub struct GearboxFmu {
     pub(crate) sim: Option<Drivetrain>,
 }
 
+/// The model output a variable is, if it is one.
+fn output_of(var: Var) -> Option<Output> {
+    Some(match var {
+        Var::Delta => Output::Delta,
+        Var::DeltaSync => Output::DeltaSync,
+        Var::DeltaVib => Output::DeltaVib,
+        Var::M => Output::M,
+        Var::AlphaSun => Output::AlphaSun,
+        Var::OmegaRotor => Output::OmegaRotor,
+        Var::OmegaGen => Output::OmegaGen,
+        _ => return None,
+    })
+}
+
 fn param_error(e: ParameterError) -> ModelError {
     ModelError::error(e.to_string())
 }
@@ -208,16 +222,12 @@ impl Model for GearboxFmu {
                 .unwrap_or(0.0))
         };
         let ratios = || crate::model::geometry::Ratios::from_parameters(p);
+        if let Some(which) = output_of(var) {
+            return output(which);
+        }
         Ok(match var {
             Var::Q1 => self.sim.as_ref().map_or(self.inputs[0], |s| s.inputs()[0]),
             Var::Q2 => self.sim.as_ref().map_or(self.inputs[1], |s| s.inputs()[1]),
-            Var::Delta => output(Output::Delta)?,
-            Var::DeltaSync => output(Output::DeltaSync)?,
-            Var::DeltaVib => output(Output::DeltaVib)?,
-            Var::M => output(Output::M)?,
-            Var::AlphaSun => output(Output::AlphaSun)?,
-            Var::OmegaRotor => output(Output::OmegaRotor)?,
-            Var::OmegaGen => output(Output::OmegaGen)?,
             Var::Beta => p.beta,
             Var::MPlanetary => p.m_planetary,
             Var::M4 => p.m_4,
@@ -260,6 +270,24 @@ impl Model for GearboxFmu {
             Var::F8 => frequency(7)?,
             _ => return Err(unknown(vr, "Real")),
         })
+    }
+
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
+        // Several outputs of a running model: evaluate them together, once.
+        if let (Some(sim), true) = (&self.sim, vrs.len() > 2) {
+            let y = sim.outputs().as_array();
+            for (o, &vr) in out.iter_mut().zip(vrs) {
+                *o = match Var::from_vr(vr).and_then(output_of) {
+                    Some(which) => y[which as usize],
+                    None => self.get_real(vr)?,
+                };
+            }
+            return Ok(());
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.get_real(vr)?;
+        }
+        Ok(())
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()> {
@@ -389,19 +417,10 @@ impl Model for GearboxFmu {
     }
 
     fn output_derivative(&self, vr: u32, order: i32) -> ModelResult<f64> {
-        let which = match Var::from_vr(vr) {
-            Some(Var::Delta) => Output::Delta,
-            Some(Var::DeltaSync) => Output::DeltaSync,
-            Some(Var::DeltaVib) => Output::DeltaVib,
-            Some(Var::M) => Output::M,
-            Some(Var::AlphaSun) => Output::AlphaSun,
-            Some(Var::OmegaRotor) => Output::OmegaRotor,
-            Some(Var::OmegaGen) => Output::OmegaGen,
-            _ => {
-                return Err(ModelError::error(format!(
-                    "value reference {vr} is not an output of Gearbox"
-                )))
-            }
+        let Some(which) = Var::from_vr(vr).and_then(output_of) else {
+            return Err(ModelError::error(format!(
+                "value reference {vr} is not an output of Gearbox"
+            )));
         };
         if order != 1 {
             return Err(ModelError::error(format!(

@@ -685,6 +685,10 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             self.check_readable(self.lookup_typed(vr, VarType::Real)?)?;
         }
+        if self.model.get_reals(vrs, out).is_ok() {
+            return Ok(());
+        }
+        // Name the variable that failed.
         for (o, &vr) in out.iter_mut().zip(vrs) {
             let v = self.lookup(vr)?;
             *o = self.model.get_real(vr).map_err(|e| with_name(v, e))?;

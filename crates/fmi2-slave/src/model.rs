@@ -68,6 +68,16 @@ pub trait Model: Clone + Send + 'static {
 
     /// Value of a Real variable (any causality). `vr` is a Real of the table.
     fn get_real(&self, vr: u32) -> ModelResult<f64>;
+    /// Several Real values at once: `out[i]` for `vrs[i]`, each a Real of the table that may be
+    /// read now. The default asks [`Model::get_real`] for each; a model whose outputs share work
+    /// may compute them together. The values must equal what `get_real` returns.
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.get_real(vr)?;
+        }
+        Ok(())
+    }
+
     /// Set a Real parameter or input. `vr` is a settable Real of the table, `value` is finite and
     /// within the table's bounds. Setting an input must not fail for such a value: the layer
     /// sets several inputs in place, without a copy to fall back on.
