@@ -3,26 +3,12 @@
 //! The names are a contract that system files and scripts rely on (the README lists them); they
 //! and the value references never change once released.
 
-use fmi2_slave::table::{Causality, Initial, Kind, UnitDefinition};
+use fmi2_slave::table::{
+    boolean, calculated, integer, real, Causality, Initial, Kind, UnitDefinition,
+};
 
 use crate::drivetrain::INPUT_LIMIT;
 
-const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
-    Kind::Real {
-        start: Some(start),
-        unit: Some(unit),
-        min,
-        max,
-    }
-}
-const fn real_calc(unit: &'static str, min: Option<f64>) -> Kind {
-    Kind::Real {
-        start: None,
-        unit: Some(unit),
-        min,
-        max: None,
-    }
-}
 const fn ratio() -> Kind {
     Kind::Real {
         start: None,
@@ -30,16 +16,6 @@ const fn ratio() -> Kind {
         min: Some(1.0),
         max: None,
     }
-}
-const fn int(start: i32, min: i32, max: Option<i32>) -> Kind {
-    Kind::Integer {
-        start: Some(start),
-        min: Some(min),
-        max,
-    }
-}
-const fn boolean(start: bool) -> Kind {
-    Kind::Boolean { start: Some(start) }
 }
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
@@ -50,36 +26,36 @@ fmi2_slave::variable_table! {
     Q2 = 2, "Q2", real(0.0, "N.m", Some(-INPUT_LIMIT), Some(INPUT_LIMIT)), Input, Continuous, None,
         "Generator electromagnetic torque on the high-speed shaft, positive braking", [];
 
-    Delta = 10, "delta", real_calc("rad", None), Output, Continuous, CALC,
+    Delta = 10, "delta", calculated("rad", None), Output, Continuous, CALC,
         "Dynamic transmission error theta_gen - N*theta_rotor at the generator shaft (eq. 19)", [];
-    DeltaSync = 11, "delta_sync", real_calc("rad", None), Output, Continuous, CALC,
+    DeltaSync = 11, "delta_sync", calculated("rad", None), Output, Continuous, CALC,
         "Quasi-static (synchronization) part of delta under the present inputs (eq. 23, corrected)", [Q1, Q2];
-    DeltaVib = 12, "delta_vib", real_calc("rad", None), Output, Continuous, CALC,
+    DeltaVib = 12, "delta_vib", calculated("rad", None), Output, Continuous, CALC,
         "Free-vibration part of delta, delta - delta_sync (eq. 23, corrected)", [Q1, Q2];
-    M = 13, "M", real_calc("N.m", None), Output, Continuous, CALC,
+    M = 13, "M", calculated("N.m", None), Output, Continuous, CALC,
         "Sun-shaft torque k_s*(theta_sun - theta_4), positive when carrying driving torque (eq. 24)", [];
-    AlphaSun = 14, "alpha_sun", real_calc("rad/s2", None), Output, Continuous, CALC,
+    AlphaSun = 14, "alpha_sun", calculated("rad/s2", None), Output, Continuous, CALC,
         "Angular acceleration of the sun gear", [Q1, Q2];
-    OmegaRotor = 15, "omega_rotor", real_calc("rad/s", None), Output, Continuous, CALC,
+    OmegaRotor = 15, "omega_rotor", calculated("rad/s", None), Output, Continuous, CALC,
         "Rotor speed, for a coupled rotor model", [];
-    OmegaGen = 16, "omega_gen", real_calc("rad/s", None), Output, Continuous, CALC,
+    OmegaGen = 16, "omega_gen", calculated("rad/s", None), Output, Continuous, CALC,
         "Generator-shaft speed, for a coupled generator model", [];
 
-    Model = 100, "model", int(2, 1, Some(2)), Parameter, Fixed, None,
+    Model = 100, "model", integer(2, 1, Some(2)), Parameter, Fixed, None,
         "Model: 1 = two-mass reduced model (paper section 4), 2 = full 8-DOF chain (paper section 3)", [];
-    Solver = 101, "solver", int(1, 1, Some(2)), Parameter, Fixed, None,
+    Solver = 101, "solver", integer(1, 1, Some(2)), Parameter, Fixed, None,
         "Integrator: 1 = exact (matrix exponential), 2 = RK4 with stable sub-steps (the paper's method)", [];
     Beta = 102, "beta", real(0.0, "s", Some(0.0), None), Parameter, Fixed, None,
         "Stiffness-proportional damping coefficient, C = beta*K", [];
-    ZPlanet = 110, "z_planet", int(43, 1, None), Parameter, Fixed, None, "Planet teeth (Table 1, gear 2)", [];
-    ZRing = 111, "z_ring", int(111, 1, None), Parameter, Fixed, None,
+    ZPlanet = 110, "z_planet", integer(43, 1, None), Parameter, Fixed, None, "Planet teeth (Table 1, gear 2)", [];
+    ZRing = 111, "z_ring", integer(111, 1, None), Parameter, Fixed, None,
         "Ring teeth (Table 1, gear 2'); must exceed z_planet", [];
-    ZSun = 112, "z_sun", int(23, 1, None), Parameter, Fixed, None, "Sun teeth (Table 1, gear 3)", [];
-    Z4 = 113, "z_4", int(99, 1, None), Parameter, Fixed, None, "Stage-2 wheel teeth (Table 1, gear 4)", [];
-    Z4p = 114, "z_4p", int(23, 1, None), Parameter, Fixed, None, "Stage-2 pinion teeth (Table 1, gear 4')", [];
-    Z5 = 115, "z_5", int(104, 1, None), Parameter, Fixed, None, "Stage-3 wheel teeth (Table 1, gear 5)", [];
-    Z5p = 116, "z_5p", int(27, 1, None), Parameter, Fixed, None, "Stage-3 pinion teeth (Table 1, gear 5')", [];
-    NPlanets = 117, "n_planets", int(3, 1, None), Parameter, Fixed, None, "Number of planets", [];
+    ZSun = 112, "z_sun", integer(23, 1, None), Parameter, Fixed, None, "Sun teeth (Table 1, gear 3)", [];
+    Z4 = 113, "z_4", integer(99, 1, None), Parameter, Fixed, None, "Stage-2 wheel teeth (Table 1, gear 4)", [];
+    Z4p = 114, "z_4p", integer(23, 1, None), Parameter, Fixed, None, "Stage-2 pinion teeth (Table 1, gear 4')", [];
+    Z5 = 115, "z_5", integer(104, 1, None), Parameter, Fixed, None, "Stage-3 wheel teeth (Table 1, gear 5)", [];
+    Z5p = 116, "z_5p", integer(27, 1, None), Parameter, Fixed, None, "Stage-3 pinion teeth (Table 1, gear 5')", [];
+    NPlanets = 117, "n_planets", integer(3, 1, None), Parameter, Fixed, None, "Number of planets", [];
     MPlanetary = 120, "m_planetary", real(0.012, "m", POS, None), Parameter, Fixed, None,
         "Module of the planetary stage (Table 1)", [];
     M4 = 121, "m_4", real(0.010, "m", POS, None), Parameter, Fixed, None, "Module of stage 2 (Table 1)", [];
@@ -135,23 +111,23 @@ fmi2_slave::variable_table! {
     I2 = 201, "i_2", ratio(), CalculatedParameter, Fixed, CALC, "Stage-2 ratio z_4/z_4p (eq. 11)", [];
     I3 = 202, "i_3", ratio(), CalculatedParameter, Fixed, CALC, "Stage-3 ratio z_5/z_5p (eq. 11)", [];
     N = 203, "N", ratio(), CalculatedParameter, Fixed, CALC, "Total ratio i_p*i_2*i_3, rotor to generator", [];
-    KSEffective = 204, "k_s_effective", real_calc("N.m/rad", POS), CalculatedParameter, Fixed, CALC,
+    KSEffective = 204, "k_s_effective", calculated("N.m/rad", POS), CalculatedParameter, Fixed, CALC,
         "Sun-shaft stiffness in use: k_s, or eq. 2 of the geometry when k_s_from_geometry", [];
-    F1 = 210, "f[1]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F1 = 210, "f[1]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 1 (eq. 25): the rigid-body mode, 0", [];
-    F2 = 211, "f[2]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F2 = 211, "f[2]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 2 (eq. 25); the sun-shaft mode of the two-mass model", [];
-    F3 = 212, "f[3]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F3 = 212, "f[3]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 3 (eq. 25); 0 for the two-mass model", [];
-    F4 = 213, "f[4]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F4 = 213, "f[4]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 4 (eq. 25); 0 for the two-mass model", [];
-    F5 = 214, "f[5]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F5 = 214, "f[5]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 5 (eq. 25); 0 for the two-mass model", [];
-    F6 = 215, "f[6]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F6 = 215, "f[6]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 6 (eq. 25); 0 for the two-mass model", [];
-    F7 = 216, "f[7]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F7 = 216, "f[7]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 7 (eq. 25); 0 for the two-mass model", [];
-    F8 = 217, "f[8]", real_calc("Hz", POS), CalculatedParameter, Fixed, CALC,
+    F8 = 217, "f[8]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 8 (eq. 25); 0 for the two-mass model", [];
 }
 

@@ -75,6 +75,40 @@ pub enum Kind {
     },
 }
 
+/// A Real with a start value, a unit and optional inclusive bounds (for table rows).
+pub const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
+    Kind::Real {
+        start: Some(start),
+        unit: Some(unit),
+        min,
+        max,
+    }
+}
+
+/// A Real without a start value (`initial = calculated`), with a unit and an optional lower bound.
+pub const fn calculated(unit: &'static str, min: Option<f64>) -> Kind {
+    Kind::Real {
+        start: None,
+        unit: Some(unit),
+        min,
+        max: None,
+    }
+}
+
+/// An Integer with a start value, a lower and an optional upper bound.
+pub const fn integer(start: i32, min: i32, max: Option<i32>) -> Kind {
+    Kind::Integer {
+        start: Some(start),
+        min: Some(min),
+        max,
+    }
+}
+
+/// A Boolean with a start value.
+pub const fn boolean(start: bool) -> Kind {
+    Kind::Boolean { start: Some(start) }
+}
+
 /// Base type of a variable, as FMI's get/set functions see it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {

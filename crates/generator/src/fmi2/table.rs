@@ -2,26 +2,10 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 #![forbid(unsafe_code)]
 
-use fmi2_slave::table::{Initial, Kind, UnitDefinition};
+use fmi2_slave::table::{calculated, real, Initial, Kind, UnitDefinition};
 
 use crate::torque::{K_OPT, N_RATED, OMEGA_RATED, P_RATED, Q2_MAX};
 
-const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
-    Kind::Real {
-        start: Some(start),
-        unit: Some(unit),
-        min,
-        max,
-    }
-}
-const fn real_calc(unit: &'static str) -> Kind {
-    Kind::Real {
-        start: None,
-        unit: Some(unit),
-        min: None,
-        max: None,
-    }
-}
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 
@@ -29,9 +13,9 @@ fmi2_slave::variable_table! {
     OmegaGen = 1, "omega_gen", real(OMEGA_RATED, "rad/s", None, None), Input, Continuous, None,
         "Generator-shaft speed (Gearbox.fmu output omega_gen)", [];
 
-    Q2 = 10, "Q2", real_calc("N.m"), Output, Continuous, CALC,
+    Q2 = 10, "Q2", calculated("N.m", None), Output, Continuous, CALC,
         "Electromagnetic torque on the generator shaft, positive braking. Direct feed-through from omega_gen without lag; with tau > 0 it depends only on the lag state (the declared dependency is then a superset)", [OmegaGen];
-    PEl = 11, "P_el", real_calc("W"), Output, Continuous, CALC,
+    PEl = 11, "P_el", calculated("W", None), Output, Continuous, CALC,
         "Electrical power efficiency*Q2*omega_gen", [OmegaGen];
 
     Mode = 100, "mode", Kind::Integer { start: Some(1), min: Some(1), max: Some(2) }, Parameter, Fixed, None,
@@ -51,9 +35,9 @@ fmi2_slave::variable_table! {
     Efficiency = 107, "efficiency", Kind::Real { start: Some(1.0), unit: Some("1"), min: Some(0.0), max: Some(1.0) }, Parameter, Fixed, None,
         "Electrical efficiency in P_el = efficiency*Q2*omega_gen (1: losses neglected); must be > 0", [];
 
-    TRated = 200, "T_rated", real_calc("N.m"), CalculatedParameter, Fixed, CALC,
+    TRated = 200, "T_rated", calculated("N.m", None), CalculatedParameter, Fixed, CALC,
         "Rated torque P_rated/omega_rated (eq. 8 with the exact constant)", [];
-    OmegaRated = 201, "omega_rated", real_calc("rad/s"), CalculatedParameter, Fixed, CALC,
+    OmegaRated = 201, "omega_rated", calculated("rad/s", None), CalculatedParameter, Fixed, CALC,
         "Rated speed n_rated*2 pi/60", [];
 }
 

@@ -2,42 +2,8 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 #![forbid(unsafe_code)]
 
-use fmi2_slave::table::{Initial, Kind, UnitDefinition};
+use fmi2_slave::table::{boolean, calculated, integer, real, Initial, Kind, UnitDefinition};
 
-const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
-    Kind::Real {
-        start: Some(start),
-        unit: Some(unit),
-        min,
-        max,
-    }
-}
-const fn real1(start: f64, min: Option<f64>, max: Option<f64>) -> Kind {
-    Kind::Real {
-        start: Some(start),
-        unit: Some("1"),
-        min,
-        max,
-    }
-}
-const fn real_calc(unit: Option<&'static str>, min: Option<f64>) -> Kind {
-    Kind::Real {
-        start: None,
-        unit,
-        min,
-        max: None,
-    }
-}
-const fn int(start: i32, min: i32, max: Option<i32>) -> Kind {
-    Kind::Integer {
-        start: Some(start),
-        min: Some(min),
-        max,
-    }
-}
-const fn boolean(start: bool) -> Kind {
-    Kind::Boolean { start: Some(start) }
-}
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -51,13 +17,13 @@ fmi2_slave::variable_table! {
     Pitch = 3, "pitch", real(0.0, "rad", Some(-HALF_PI), Some(HALF_PI)), Input, Continuous, None,
         "Collective blade pitch, positive towards feather (lowers the angle of attack)", [];
 
-    Q1 = 10, "Q1", real_calc(Some("N.m"), None), Output, Continuous, CALC,
+    Q1 = 10, "Q1", calculated("N.m", None), Output, Continuous, CALC,
         "Aerodynamic torque on the rotor shaft, positive driving (sum of eq. 9, corrected)", [V, Omega, Pitch];
-    PAero = 11, "P_aero", real_calc(Some("W"), None), Output, Continuous, CALC,
+    PAero = 11, "P_aero", calculated("W", None), Output, Continuous, CALC,
         "Aerodynamic power Q1*omega", [V, Omega, Pitch];
-    Thrust = 12, "thrust", real_calc(Some("N"), None), Output, Continuous, CALC,
+    Thrust = 12, "thrust", calculated("N", None), Output, Continuous, CALC,
         "Rotor thrust along the shaft", [V, Omega, Pitch];
-    Tsr = 13, "tsr", real_calc(Some("1"), None), Output, Continuous, CALC,
+    Tsr = 13, "tsr", calculated("1", None), Output, Continuous, CALC,
         "Tip-speed ratio omega*R/v (0 when v = 0, where it is undefined)", [V, Omega, Pitch];
     BemConverged = 14, "bem_converged", Kind::Boolean { start: None }, Output, Discrete, CALC,
         "False when the BEM iteration hit bem_max_iterations at some element: the outputs then use the last iterate (a warning, not an error)", [V, Omega, Pitch];
@@ -68,22 +34,22 @@ fmi2_slave::variable_table! {
         "Tip radius (77 m diameter, 1.5 MW class); must be > 0", [];
     HubRadius = 101, "hub_radius", real(1.5, "m", POS, None), Parameter, Fixed, None,
         "Hub radius where the blade span starts; must be < R", [];
-    Blades = 102, "B", int(3, 1, None), Parameter, Fixed, None, "Number of blades", [];
+    Blades = 102, "B", integer(3, 1, None), Parameter, Fixed, None, "Number of blades", [];
     Rho = 103, "rho", real(1.225, "kg/m3", POS, None), Parameter, Fixed, None,
         "Air density (ISA sea level, 15 degC); must be > 0", [];
-    NElements = 104, "n_elements", int(40, 1, Some(100_000)), Parameter, Fixed, None,
+    NElements = 104, "n_elements", integer(40, 1, Some(100_000)), Parameter, Fixed, None,
         "Number of span elements per blade (midpoint rule)", [];
     ChordRoot = 105, "chord_root", real(3.0, "m", POS, None), Parameter, Fixed, None,
         "Chord at the hub radius before chord_scale (linear taper); must be > 0", [];
     ChordTip = 106, "chord_tip", real(1.0, "m", POS, None), Parameter, Fixed, None,
         "Chord at the tip before chord_scale (linear taper); must be > 0", [];
-    ChordScale = 107, "chord_scale", real1(crate::aero::DEFAULT_CHORD_SCALE, POS, None), Parameter, Fixed, None,
+    ChordScale = 107, "chord_scale", real(crate::aero::DEFAULT_CHORD_SCALE, "1", POS, None), Parameter, Fixed, None,
         "Factor on the chord distribution, tuned so that Q1 = 768.7 kN.m at v = 11.5 m/s, omega = 1.95 rad/s, pitch 0 with induction", [];
-    TsrDesign = 108, "tsr_design", real1(7.0, POS, None), Parameter, Fixed, None,
+    TsrDesign = 108, "tsr_design", real(7.0, "1", POS, None), Parameter, Fixed, None,
         "Design tip-speed ratio of the twist: theta(r) = 2/3 atan(R/(tsr_design r)) - alpha_design", [];
     AlphaDesign = 109, "alpha_design", real(6.0 * DEG, "rad", Some(-HALF_PI), Some(HALF_PI)), Parameter, Fixed, None,
         "Design angle of attack of the twist (6 deg); must be below alpha_stall in magnitude", [];
-    Cd0 = 110, "cd0", real1(0.008, POS, None), Parameter, Fixed, None,
+    Cd0 = 110, "cd0", real(0.008, "1", POS, None), Parameter, Fixed, None,
         "Zero-lift drag coefficient of C_D = cd0 + k_drag alpha^2", [];
     KDrag = 111, "k_drag", real(0.5, "1/rad2", POS, None), Parameter, Fixed, None,
         "Quadratic drag factor of C_D = cd0 + k_drag alpha^2", [];
@@ -91,12 +57,12 @@ fmi2_slave::variable_table! {
         "Stall angle: C_L = 2 pi alpha up to it, flat plate from alpha_stall + 8 deg, linear blend between", [];
     Induction = 113, "induction", boolean(true), Parameter, Fixed, None,
         "Solve axial and tangential induction by BEM with Prandtl tip loss (false: inflow from v and omega r directly)", [];
-    BemTolerance = 114, "bem_tolerance", real1(1e-8, POS, None), Parameter, Fixed, None,
+    BemTolerance = 114, "bem_tolerance", real(1e-8, "1", POS, None), Parameter, Fixed, None,
         "Convergence tolerance of the BEM iteration on a and a'; must be > 0", [];
-    BemMaxIterations = 115, "bem_max_iterations", int(500, 1, None), Parameter, Fixed, None,
+    BemMaxIterations = 115, "bem_max_iterations", integer(500, 1, None), Parameter, Fixed, None,
         "Iteration cap of the BEM iteration per element", [];
 
-    Area = 200, "area", real_calc(Some("m2"), POS), CalculatedParameter, Fixed, CALC,
+    Area = 200, "area", calculated("m2", POS), CalculatedParameter, Fixed, CALC,
         "Swept area pi R^2", [];
 }
 
