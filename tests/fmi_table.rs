@@ -102,16 +102,18 @@ fn start_values_are_what_a_new_instance_holds() {
     assert_eq!(m.parameters(), Parameters::default());
 }
 
+/// The value reference of the variable called `name`.
+fn by_name(name: &str) -> u32 {
+    GearboxFmu::variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .value_reference
+}
+
 #[test]
 fn calculated_parameters_follow_the_model_core() {
     let mut m = GearboxFmu::new();
-    let by_name = |name: &str| {
-        GearboxFmu::variables()
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap()
-            .value_reference
-    };
     m.set_real(by_name("k_s"), 2.2e8).unwrap();
     m.set_integer(by_name("model"), 1).unwrap();
     m.initialize(0.0).unwrap();
@@ -135,13 +137,6 @@ fn calculated_parameters_follow_the_model_core() {
 #[test]
 fn rejected_parameters_name_themselves_and_change_nothing() {
     let mut m = GearboxFmu::new();
-    let by_name = |name: &str| {
-        GearboxFmu::variables()
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap()
-            .value_reference
-    };
     for name in ["J_rotor", "J_gen", "k_s", "k_sp", "m_planet", "m_4"] {
         let vr = by_name(name);
         let before = m.get_real(vr).unwrap();
