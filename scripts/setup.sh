@@ -23,13 +23,7 @@ if [ ${#packages[@]} -gt 0 ]; then
   sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${packages[@]}"
 fi
 
-if [ ! -x .venv/bin/python ]; then
-  python3 -m venv .venv
-fi
-if ! .venv/bin/python -c 'import sys; sys.exit(0 if open(".venv/.requirements").read() == open("tests/python/requirements.txt").read() else 1)' 2>/dev/null; then
-  .venv/bin/pip install -q --disable-pip-version-check -r tests/python/requirements.txt
-  cp tests/python/requirements.txt .venv/.requirements
-fi
+./scripts/venv.sh
 
 if ! command -v cargo-fuzz >/dev/null 2>&1; then
   cargo install cargo-fuzz --locked

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Run every check: formatting, lints, the Rust tests, the Python tests against the built FMUs,
 # the paper figures on a short horizon, and the robustness checks (valgrind, RSS, short fuzz runs).
-# Run scripts/setup.sh first (it builds target/fmu/*.fmu and the .venv).
+# Run scripts/setup.sh first (system packages, cargo-fuzz); the FMUs and the venv are brought up
+# to date here too.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,6 +15,7 @@ cargo run --release -q -p fmu-build
 echo "== cargo test"
 cargo test --workspace --release
 echo "== pytest"
+./scripts/venv.sh
 .venv/bin/python -m pytest tests/python -q
 echo "== paper figures on a short horizon"
 figs=$(mktemp -d)
