@@ -10,12 +10,10 @@ cd "$(dirname "$0")/.."
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
 packages=()
-if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1 && ! ldconfig -p | grep -q 'libclang'; then
-  packages+=(libclang-dev)
-fi
-command -v valgrind >/dev/null 2>&1 || packages+=(valgrind)
-command -v gcc >/dev/null 2>&1 || packages+=(gcc)
-command -v unzip >/dev/null 2>&1 || packages+=(unzip)
+# libclang-dev: fmi-sys runs bindgen, which loads libclang (libclang-cpp alone is not enough).
+for pkg in libclang-dev valgrind gcc unzip; do
+  dpkg -s "$pkg" >/dev/null 2>&1 || packages+=("$pkg")
+done
 command -v python3 >/dev/null 2>&1 || packages+=(python3 python3-venv)
 if [ ${#packages[@]} -gt 0 ]; then
   echo "setup: installing ${packages[*]}"
