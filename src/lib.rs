@@ -16,6 +16,8 @@
 //! assert!(y.m > 0.0);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod drivetrain;
 pub mod model;
 pub mod solver;

@@ -8,5 +8,7 @@
 //! assert!((t - 7957.747).abs() < 1e-3);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod fmi2;
 pub mod torque;

@@ -10,5 +10,7 @@
 //! assert!((loads.torque / RATED_TORQUE - 1.0).abs() < 0.03);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod aero;
 pub mod fmi2;

@@ -7,6 +7,8 @@
 //! Each step is exact: with the force ramping as `F + dF·τ`, `x_p(τ) = (F + dF·τ)/k` is a
 //! particular solution and the deviation from it rotates with `ω = sqrt(k/m)`.
 
+#![warn(missing_docs)]
+
 use fmi2_slave::table::{
     Causality, DefaultExperiment, Kind, ModelInfo, UnitDefinition, Variability, Variable,
 };
