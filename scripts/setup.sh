@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set up a fresh machine and build every FMU into target/fmu/. Safe to run again.
-#   - Debian packages: libclang (for fmi-sys' bindgen), valgrind, gcc and unzip (robustness checks)
+#   - Debian packages: libclang (for fmi-sys' bindgen), valgrind, gcc, g++ (libFuzzer) and unzip
 #   - cargo-fuzz (libFuzzer driver for the fuzz targets in fuzz/)
 #   - Python venv .venv with the pinned test requirements (fmpy, libcosimpy, pytest, ...)
 #   - cargo build of the workspace and the FMU archives by fmu-build
@@ -11,7 +11,7 @@ sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
 packages=()
 # libclang-dev: fmi-sys runs bindgen, which loads libclang (libclang-cpp alone is not enough).
-for pkg in libclang-dev valgrind gcc unzip; do
+for pkg in libclang-dev valgrind gcc g++ unzip; do
   dpkg -s "$pkg" >/dev/null 2>&1 || packages+=("$pkg")
 done
 command -v python3 >/dev/null 2>&1 || packages+=(python3 python3-venv)
