@@ -1,11 +1,23 @@
-//! Little-endian, fixed-layout byte writer and bounds-checked reader, for models' own
-//! [`crate::Model::serialize`] payloads (the layer adds the header, GUID and checksum).
+//! Little-endian, fixed-layout byte writer and bounds-checked reader: the layer's serialized FMU
+//! state (header, GUID, checksum) and models' own [`crate::Model::serialize`] payloads.
 
 /// Appends little-endian values to a byte vector.
 #[derive(Debug, Default)]
 pub struct Writer(pub Vec<u8>);
 
 impl Writer {
+    /// Append raw bytes.
+    pub fn bytes(&mut self, v: &[u8]) {
+        self.0.extend_from_slice(v);
+    }
+    /// Append a `u8`.
+    pub fn u8(&mut self, v: u8) {
+        self.0.push(v);
+    }
+    /// Append a `u64`.
+    pub fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
     /// Append an `f64`.
     pub fn f64(&mut self, v: f64) {
         self.0.extend_from_slice(&v.to_le_bytes());
@@ -36,13 +48,40 @@ impl<'a> Reader<'a> {
     pub fn new(bytes: &'a [u8]) -> Self {
         Self { bytes, at: 0 }
     }
-    fn take<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
-        let end = self.at.checked_add(N).filter(|&e| e <= self.bytes.len());
-        let end = end.ok_or_else(|| format!("truncated at byte {} reading {what}", self.at))?;
-        let mut out = [0; N];
-        out.copy_from_slice(&self.bytes[self.at..end]);
+    /// Read `n` raw bytes.
+    pub fn bytes(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len());
+        let end = end.ok_or_else(|| {
+            format!(
+                "truncated at byte {} reading {what} ({n} bytes, {} left)",
+                self.at,
+                self.bytes.len() - self.at
+            )
+        })?;
+        let out = &self.bytes[self.at..end];
         self.at = end;
         Ok(out)
+    }
+    /// Read `N` raw bytes as an array.
+    pub fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+        let mut out = [0; N];
+        out.copy_from_slice(self.bytes(N, what)?);
+        Ok(out)
+    }
+    fn take<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+        self.array(what)
+    }
+    /// Bytes read so far.
+    pub fn position(&self) -> usize {
+        self.at
+    }
+    /// Read a `u8`.
+    pub fn u8(&mut self, what: &str) -> Result<u8, String> {
+        Ok(self.take::<1>(what)?[0])
+    }
+    /// Read a `u64`.
+    pub fn u64(&mut self, what: &str) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(what)?))
     }
     /// Read a finite `f64`.
     pub fn f64(&mut self, what: &str) -> Result<f64, String> {

@@ -21,6 +21,7 @@
 //!   `Error` from `do_step` and a caught panic move to `Error`, from which only getters, state
 //!   restore, `fmi2Reset` and `fmi2FreeInstance` are allowed.
 
+use crate::bytes::{Reader, Writer};
 use crate::guid::{fnv1a_64, guid};
 use crate::logging::{Category, CATEGORIES};
 use crate::table::{Causality, Kind, VarType, Variability, Variable};
@@ -1137,63 +1138,38 @@ fn status_from_code(c: u8) -> Option<Status> {
 /// Integers and floats are little-endian; floats are stored by their bits.
 pub fn serialize_snapshot<M: Model>(guid: &str, s: &Snapshot<M>) -> Vec<u8> {
     let model = s.model.serialize();
-    let mut out = Vec::with_capacity(64 + guid.len() + model.len());
-    out.extend_from_slice(&STATE_MAGIC);
-    out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
-    out.extend_from_slice(guid.as_bytes());
-    out.extend_from_slice(&((LAYER_BYTES + model.len()) as u64).to_le_bytes());
+    let mut w = Writer(Vec::with_capacity(64 + guid.len() + model.len()));
+    w.bytes(&STATE_MAGIC);
+    w.u32(STATE_FORMAT_VERSION);
+    w.u32(guid.len() as u32);
+    w.bytes(guid.as_bytes());
+    w.u64((LAYER_BYTES + model.len()) as u64);
     let l = &s.layer;
-    out.push(l.state.code());
-    out.extend_from_slice(&l.time.to_bits().to_le_bytes());
-    out.extend_from_slice(&l.start_time.to_bits().to_le_bytes());
-    out.push(u8::from(l.stop_time.is_some()));
-    out.extend_from_slice(&l.stop_time.unwrap_or(0.0).to_bits().to_le_bytes());
-    out.push(status_code(l.last_step));
-    out.extend_from_slice(&model);
-    let sum = fnv1a_64(&out);
-    out.extend_from_slice(&sum.to_le_bytes());
-    out
-}
-
-/// A bounds-checked reader over a byte slice.
-struct Reader<'a> {
-    bytes: &'a [u8],
-    pos: usize,
-}
-
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
-            format!("serialized FMU state is truncated: {what} needs {n} bytes at offset {}, {} available", self.pos, self.bytes.len().saturating_sub(self.pos))
-        })?;
-        let s = &self.bytes[self.pos..end];
-        self.pos = end;
-        Ok(s)
-    }
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
-        let s = self.take(N, what)?;
-        let mut a = [0u8; N];
-        a.copy_from_slice(s);
-        Ok(a)
-    }
-    fn u8(&mut self, what: &str) -> Result<u8, String> {
-        Ok(self.array::<1>(what)?[0])
-    }
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.array(what)?))
-    }
-    fn u64(&mut self, what: &str) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.array(what)?))
-    }
-    fn f64(&mut self, what: &str) -> Result<f64, String> {
-        Ok(f64::from_bits(self.u64(what)?))
-    }
+    w.u8(l.state.code());
+    w.f64(l.time);
+    w.f64(l.start_time);
+    w.bool(l.stop_time.is_some());
+    w.f64(l.stop_time.unwrap_or(0.0));
+    w.u8(status_code(l.last_step));
+    w.bytes(&model);
+    let sum = fnv1a_64(&w.0);
+    w.u64(sum);
+    w.0
 }
 
 /// Parse bytes made by [`serialize_snapshot`]; every inconsistency is an error message.
 pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, String> {
-    let mut r = Reader { bytes, pos: 0 };
+    parse_snapshot(guid, bytes).map_err(|e| {
+        if e.starts_with("serialized FMU state") || e.starts_with("not a serialized") {
+            e
+        } else {
+            format!("serialized FMU state: {e}")
+        }
+    })
+}
+
+fn parse_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    let mut r = Reader::new(bytes);
     let magic = r.array::<8>("magic")?;
     if magic != STATE_MAGIC {
         return Err("not a serialized FMU state of this FMU (wrong magic bytes)".into());
@@ -1205,7 +1181,7 @@ pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapsh
         ));
     }
     let guid_len = r.u32("GUID length")? as usize;
-    let their = r.take(guid_len, "GUID")?;
+    let their = r.bytes(guid_len, "GUID")?;
     if their != guid.as_bytes() {
         return Err(format!(
             "serialized FMU state belongs to GUID {}, this FMU has GUID {guid}",
@@ -1213,7 +1189,7 @@ pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapsh
         ));
     }
     let payload_len = r.u64("payload length")?;
-    let expected_total = u64::try_from(r.pos)
+    let expected_total = u64::try_from(r.position())
         .ok()
         .and_then(|p| p.checked_add(payload_len))
         .and_then(|p| p.checked_add(8));
@@ -1242,15 +1218,12 @@ pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapsh
         .ok_or_else(|| format!("serialized FMU state has an invalid state code {code}"))?;
     let time = r.f64("time")?;
     let start_time = r.f64("start time")?;
-    let stop_defined = r.u8("stop time flag")?;
+    let stop_defined = r.bool("stop time flag")?;
     let stop = r.f64("stop time")?;
     let last = r.u8("last step status")?;
     let last_step = status_from_code(last)
         .ok_or_else(|| format!("serialized FMU state has an invalid status code {last}"))?;
-    if stop_defined > 1 || !time.is_finite() || !start_time.is_finite() || !stop.is_finite() {
-        return Err("serialized FMU state has invalid time fields".into());
-    }
-    let model_bytes = r.take(payload_len - LAYER_BYTES, "model state")?;
+    let model_bytes = r.bytes(payload_len - LAYER_BYTES, "model state")?;
     let model =
         M::deserialize(model_bytes).map_err(|e| format!("model state rejected: {}", e.message))?;
     Ok(Snapshot {
@@ -1259,7 +1232,7 @@ pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapsh
             state,
             time,
             start_time,
-            stop_time: (stop_defined == 1).then_some(stop),
+            stop_time: stop_defined.then_some(stop),
             last_step,
         },
     })

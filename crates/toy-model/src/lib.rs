@@ -1,7 +1,6 @@
-//! A mass on a spring, `m x'' + k x = F`, as a model for `fmi2-slave` (the crate `toy-fmu`
-//! exports it as the FMU `Oscillator`).
+//! A mass on a spring, `m x'' + k x = F`, as a model for `fmi2-slave`.
 //!
-//! It is the example and end-to-end test of `fmi2-slave`: every kind of variable (Real,
+//! It is the test model of `fmi2-slave`: every kind of variable (Real,
 //! Integer, Boolean; parameter, tunable parameter, calculated parameter, input, output) and
 //! every optional capability (input derivatives, output derivatives, FMU state) appears once.
 //! Each step is exact: with the force ramping as `F + dF·τ`, `x_p(τ) = (F + dF·τ)/k` is a

@@ -1,7 +1,0 @@
-//! Restrict the cdylib's exported symbols to the FMI functions (see `fmi2_slave::VERSION_SCRIPT`).
-
-fn main() {
-    let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../fmi2-slave/fmi2.map");
-    println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={map}");
-    println!("cargo:rerun-if-changed={map}");
-}
