@@ -27,4 +27,4 @@ pub use model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunSh
 pub use model::system::{Output, Outputs};
 pub mod fmi2;
 
-fmi2_slave::export_fmi2!(crate::fmi2::GearboxFmu);
+fmi_layer::export_fmi2!(crate::fmi2::GearboxFmu);

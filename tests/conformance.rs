@@ -132,7 +132,7 @@ fn c_name(f: F) -> String {
     format!("fmi2{f:?}")
 }
 
-/// Code of a state in a serialized FMU state (`fmi2_slave::instance::FmiState` order).
+/// Code of a state in a serialized FMU state (`fmi_layer::instance::FmiState` order).
 fn state_code(s: St) -> u8 {
     match s {
         Instantiated => 1,
@@ -341,7 +341,7 @@ fn contract_table_covers_every_function_once() {
     let before = names.len();
     names.dedup();
     assert_eq!(before, names.len(), "a function is listed twice");
-    let mut exported: Vec<String> = fmi2_slave::EXPORTED_FUNCTIONS
+    let mut exported: Vec<String> = fmi_layer::EXPORTED_FUNCTIONS
         .iter()
         .map(|s| s.to_string())
         .collect();

@@ -1,7 +1,7 @@
 //! The Gearbox variable table against the model and the interface contract.
 
-use fmi2_slave::table::{Causality, Kind};
-use fmi2_slave::Model;
+use fmi_layer::table::{Causality, Kind};
+use fmi_layer::Model;
 use gearbox::fmi2::GearboxFmu;
 use gearbox::{Drivetrain, Parameters};
 
@@ -64,7 +64,7 @@ const CONTRACT: &[&str] = &[
 
 #[test]
 fn table_is_consistent_and_holds_the_contract() {
-    fmi2_slave::check_table::<GearboxFmu>().unwrap_or_else(|p| panic!("table problems: {p:#?}"));
+    fmi_layer::check_table::<GearboxFmu>().unwrap_or_else(|p| panic!("table problems: {p:#?}"));
     let vars = GearboxFmu::variables();
     for name in CONTRACT {
         assert!(

@@ -17,7 +17,7 @@ use std::process::{Command, ExitCode};
 
 mod system;
 
-use fmi2_slave::{
+use fmi_layer::{
     check_table, documentation_html, guid, model_description_xml, Model, EXPORTED_FUNCTIONS,
 };
 
@@ -146,7 +146,7 @@ fn check_exports(so: &Path) -> Result {
     }
     if !extra.is_empty() {
         return Err(format!(
-            "{} exports symbols besides the FMI functions: {:?} (see crates/fmi2-slave/fmi2.map)",
+            "{} exports symbols besides the FMI functions: {:?} (see crates/fmi-layer/fmi2.map)",
             so.display(),
             extra
         ));

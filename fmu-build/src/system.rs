@@ -15,8 +15,8 @@
 use std::io::{Read, Write};
 use std::path::Path;
 
-use fmi2_slave::table::{Causality, Kind, VarType, Variable};
-use fmi2_slave::Model;
+use fmi_layer::table::{Causality, Kind, VarType, Variable};
+use fmi_layer::Model;
 
 type Result<T = ()> = std::result::Result<T, String>;
 

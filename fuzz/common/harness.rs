@@ -9,7 +9,7 @@
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
-pub use fmi2_slave::abi::sys;
+pub use fmi_layer::abi::sys;
 use sys::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
@@ -144,7 +144,7 @@ api! {
 
 /// The GUID the importer must pass (the one in modelDescription.xml).
 pub fn guid() -> CString {
-    CString::new(fmi2_slave::guid::<gearbox::fmi2::GearboxFmu>()).unwrap()
+    CString::new(fmi_layer::guid::<gearbox::fmi2::GearboxFmu>()).unwrap()
 }
 
 // ---- the recording logger ----------------------------------------------------------------
@@ -444,7 +444,7 @@ impl Drop for Fmu {
 }
 
 /// A serialized FMU state with its state-machine byte replaced by `code` and the checksum
-/// recomputed (the layout of `fmi2_slave::instance::serialize_snapshot`): a way to bring an
+/// recomputed (the layout of `fmi_layer::instance::serialize_snapshot`): a way to bring an
 /// instance into states the model never enters by itself (StepFailed, Error).
 pub fn patch_state_code(blob: &[u8], code: u8) -> Vec<u8> {
     let guid_len = u32::from_le_bytes(blob[12..16].try_into().unwrap()) as usize;
@@ -461,7 +461,7 @@ pub fn fix_checksum(b: &mut [u8]) {
         return;
     }
     let end = b.len() - 8;
-    let sum = fmi2_slave::guid::fnv1a_64(&b[..end]);
+    let sum = fmi_layer::guid::fnv1a_64(&b[..end]);
     b[end..].copy_from_slice(&sum.to_le_bytes());
 }
 

@@ -1,14 +1,14 @@
 //! `Gearbox.fmu`: the drive train as an FMI 2.0 Co-Simulation slave.
 //!
-//! [`table`] holds the variable table; [`GearboxFmu`] implements [`fmi2_slave::Model`] over
-//! [`crate::Drivetrain`]; the generic FMI layer (`fmi2-slave`) owns the C ABI, the state machine
+//! [`table`] holds the variable table; [`GearboxFmu`] implements [`fmi_layer::Model`] over
+//! [`crate::Drivetrain`]; the generic FMI layer (`fmi-layer`) owns the C ABI, the state machine
 //! and every check that follows from the table.
 
 pub mod serial;
 pub mod table;
 
-use fmi2_slave::table::{DefaultExperiment, ModelInfo, Variable};
-use fmi2_slave::{Model, ModelError, ModelResult};
+use fmi_layer::table::{DefaultExperiment, ModelInfo, Variable};
+use fmi_layer::{Model, ModelError, ModelResult};
 
 use crate::model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
 use crate::model::system::Output;

@@ -2,7 +2,7 @@
 //! and, once initialized, the time and state. Little-endian, fixed order; the FMI layer adds the
 //! header, the GUID and the checksum around it.
 
-use fmi2_slave::bytes::{Reader, Writer};
+use fmi_layer::bytes::{Reader, Writer};
 
 use super::GearboxFmu;
 use crate::model::params::{ModelKind, Parameters, SolverKind, SunShaftGeometry};

@@ -3,7 +3,7 @@
 //! The names are a contract that system files and scripts rely on (the README lists them); they
 //! and the value references never change once released.
 
-use fmi2_slave::table::{
+use fmi_layer::table::{
     boolean, calculated, integer, real, Causality, Initial, Kind, UnitDefinition,
 };
 
@@ -20,7 +20,7 @@ const fn ratio() -> Kind {
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 
-fmi2_slave::variable_table! {
+fmi_layer::variable_table! {
     Q1 = 1, "Q1", real(0.0, "N.m", Some(-INPUT_LIMIT), Some(INPUT_LIMIT)), Input, Continuous, None,
         "Aerodynamic torque on the rotor (main shaft), positive driving", [];
     Q2 = 2, "Q2", real(0.0, "N.m", Some(-INPUT_LIMIT), Some(INPUT_LIMIT)), Input, Continuous, None,

@@ -1,7 +1,7 @@
 //! `Generator.fmu` driven in-process through the FMI layer, as an importer would.
 
-use fmi2_slave::instance::{FmiState, Instance, Status};
-use fmi2_slave::Model;
+use fmi_layer::instance::{FmiState, Instance, Status};
+use fmi_layer::Model;
 use generator::fmi2::table::Var;
 use generator::fmi2::GeneratorFmu;
 
@@ -21,16 +21,16 @@ fn get(inst: &Instance<GeneratorFmu>, v: Var) -> f64 {
 
 #[test]
 fn table_passes_the_layer_checks() {
-    fmi2_slave::check_table::<GeneratorFmu>().unwrap();
-    let xml = fmi2_slave::model_description_xml::<GeneratorFmu>();
+    fmi_layer::check_table::<GeneratorFmu>().unwrap();
+    let xml = fmi_layer::model_description_xml::<GeneratorFmu>();
     assert!(xml.contains("modelIdentifier=\"Generator\""));
-    assert!(fmi2_slave::documentation_html::<GeneratorFmu>().contains("9549"));
+    assert!(fmi_layer::documentation_html::<GeneratorFmu>().contains("9549"));
 }
 
 #[test]
 fn rated_torque_mode_through_the_layer() {
     let mut inst = instance();
-    assert_eq!(inst.guid(), fmi2_slave::guid::<GeneratorFmu>());
+    assert_eq!(inst.guid(), fmi_layer::guid::<GeneratorFmu>());
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();

@@ -2,4 +2,4 @@
 //! the `rotor` crate, so that the packager and tests can link several models without their
 //! exported symbols clashing.
 
-fmi2_slave::export_fmi2!(rotor::fmi2::RotorFmu);
+fmi_layer::export_fmi2!(rotor::fmi2::RotorFmu);

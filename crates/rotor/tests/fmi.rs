@@ -1,7 +1,7 @@
 //! `Rotor.fmu` driven in-process through the FMI layer, as an importer would.
 
-use fmi2_slave::instance::{FmiState, Instance, Status};
-use fmi2_slave::Model;
+use fmi_layer::instance::{FmiState, Instance, Status};
+use fmi_layer::Model;
 use rotor::aero::{Inflow, RotorParameters};
 use rotor::fmi2::table::Var;
 use rotor::fmi2::RotorFmu;
@@ -16,17 +16,17 @@ fn vr(v: Var) -> u32 {
 
 #[test]
 fn table_passes_the_layer_checks() {
-    fmi2_slave::check_table::<RotorFmu>().unwrap();
-    let xml = fmi2_slave::model_description_xml::<RotorFmu>();
+    fmi_layer::check_table::<RotorFmu>().unwrap();
+    let xml = fmi_layer::model_description_xml::<RotorFmu>();
     assert!(xml.contains("modelIdentifier=\"Rotor\""));
-    assert!(fmi2_slave::documentation_html::<RotorFmu>().contains("Prandtl"));
+    assert!(fmi_layer::documentation_html::<RotorFmu>().contains("Prandtl"));
 }
 
 #[test]
 fn every_output_depends_on_every_input() {
     let inputs = [vr(Var::V), vr(Var::Omega), vr(Var::Pitch)];
     for v in RotorFmu::variables() {
-        if v.causality == fmi2_slave::table::Causality::Output {
+        if v.causality == fmi_layer::table::Causality::Output {
             assert_eq!(v.depends_on, &inputs, "{}", v.name);
         }
     }
@@ -35,7 +35,7 @@ fn every_output_depends_on_every_input() {
 #[test]
 fn initialize_step_and_read_outputs() {
     let mut inst = instance();
-    assert_eq!(inst.guid(), fmi2_slave::guid::<RotorFmu>());
+    assert_eq!(inst.guid(), fmi_layer::guid::<RotorFmu>());
     inst.setup_experiment(None, 0.0, Some(1.0)).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.set_real(&[vr(Var::V), vr(Var::Omega)], &[9.0, 1.6])

@@ -1,6 +1,6 @@
-//! A mass on a spring, `m x'' + k x = F`, as a model for `fmi2-slave`.
+//! A mass on a spring, `m x'' + k x = F`, as a model for `fmi-layer`.
 //!
-//! It is the test model of `fmi2-slave`: every kind of variable (Real,
+//! It is the test model of `fmi-layer`: every kind of variable (Real,
 //! Integer, Boolean; parameter, tunable parameter, calculated parameter, input, output) and
 //! every optional capability (input derivatives, output derivatives, FMU state) appears once.
 //! Each step is exact: with the force ramping as `F + dF·τ`, `x_p(τ) = (F + dF·τ)/k` is a
@@ -8,10 +8,10 @@
 
 #![warn(missing_docs)]
 
-use fmi2_slave::table::{
+use fmi_layer::table::{
     Causality, DefaultExperiment, Kind, ModelInfo, UnitDefinition, Variability, Variable,
 };
-use fmi2_slave::{Model, ModelError, ModelResult};
+use fmi_layer::{Model, ModelError, ModelResult};
 
 /// Value references of the oscillator.
 pub mod vr {
@@ -217,7 +217,7 @@ static INFO: ModelInfo = ModelInfo {
     model_name: "Oscillator",
     model_identifier: "Oscillator",
     description: "A mass on a spring driven by a force, stepped exactly",
-    author: "fmi2-slave",
+    author: "fmi-layer",
     version: "0.1.0",
     units: &UNITS,
     default_experiment: DefaultExperiment {

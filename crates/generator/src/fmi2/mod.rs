@@ -1,6 +1,6 @@
 //! `Generator.fmu`: the generator torque law as an FMI 2.0 Co-Simulation slave.
 //!
-//! [`table`] holds the variable table; [`GeneratorFmu`] implements [`fmi2_slave::Model`] over
+//! [`table`] holds the variable table; [`GeneratorFmu`] implements [`fmi_layer::Model`] over
 //! [`crate::torque`]. Without lag the outputs are algebraic in `omega_gen`; with `tau > 0` the
 //! torque is the lag state, set to the law's value at the input present when initialization ends
 //! and advanced exactly by each `do_step`.
@@ -8,11 +8,11 @@
 
 pub mod table;
 
-use fmi2_slave::table::{DefaultExperiment, ModelInfo, Variable};
-use fmi2_slave::{Model, ModelError, ModelResult};
+use fmi_layer::table::{DefaultExperiment, ModelInfo, Variable};
+use fmi_layer::{Model, ModelError, ModelResult};
 
 use crate::torque::{Generator, GeneratorParameters, Mode, ValueError};
-use fmi2_slave::bytes::{Reader, Writer};
+use fmi_layer::bytes::{Reader, Writer};
 use table::Var;
 
 /// Static description of `Generator.fmu`.

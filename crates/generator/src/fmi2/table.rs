@@ -2,14 +2,14 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 #![forbid(unsafe_code)]
 
-use fmi2_slave::table::{calculated, real, Initial, Kind, UnitDefinition};
+use fmi_layer::table::{calculated, real, Initial, Kind, UnitDefinition};
 
 use crate::torque::{K_OPT, N_RATED, OMEGA_RATED, P_RATED, Q2_MAX};
 
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 
-fmi2_slave::variable_table! {
+fmi_layer::variable_table! {
     OmegaGen = 1, "omega_gen", real(OMEGA_RATED, "rad/s", None, None), Input, Continuous, None,
         "Generator-shaft speed (Gearbox.fmu output omega_gen)", [];
 

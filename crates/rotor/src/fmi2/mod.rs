@@ -1,17 +1,17 @@
 //! `Rotor.fmu`: the blade-element rotor as an FMI 2.0 Co-Simulation slave.
 //!
-//! [`table`] holds the variable table; [`RotorFmu`] implements [`fmi2_slave::Model`] over
+//! [`table`] holds the variable table; [`RotorFmu`] implements [`fmi_layer::Model`] over
 //! [`crate::aero`]. The outputs are algebraic in the inputs: they are recomputed whenever an input
 //! or parameter is set, and `do_step` only advances the time.
 #![forbid(unsafe_code)]
 
 pub mod table;
 
-use fmi2_slave::table::{DefaultExperiment, ModelInfo, Variable};
-use fmi2_slave::{Model, ModelError, ModelResult};
+use fmi_layer::table::{DefaultExperiment, ModelInfo, Variable};
+use fmi_layer::{Model, ModelError, ModelResult};
 
 use crate::aero::{Inflow, Polar, RotorLoads, RotorParameters, ValueError};
-use fmi2_slave::bytes::{Reader, Writer};
+use fmi_layer::bytes::{Reader, Writer};
 use table::Var;
 
 /// Static description of `Rotor.fmu`.

@@ -2,14 +2,14 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 #![forbid(unsafe_code)]
 
-use fmi2_slave::table::{boolean, calculated, integer, real, Initial, Kind, UnitDefinition};
+use fmi_layer::table::{boolean, calculated, integer, real, Initial, Kind, UnitDefinition};
 
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 
-fmi2_slave::variable_table! {
+fmi_layer::variable_table! {
     V = 1, "v", real(crate::aero::RATED_WIND_SPEED, "m/s", POS, None), Input, Continuous, None,
         "Free-stream wind speed at the hub", [];
     Omega = 2, "omega", real(crate::aero::RATED_OMEGA, "rad/s", None, None), Input, Continuous, None,

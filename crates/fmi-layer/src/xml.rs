@@ -336,7 +336,7 @@ fn description<M: Model>() -> FmiModelDescription {
         description: info.description,
         author: info.author,
         version: info.version,
-        generation_tool: "fmi2-slave",
+        generation_tool: "fmi-layer",
         variable_naming_convention: "structured",
         number_of_event_indicators: 0,
         co_simulation: CoSimulation {

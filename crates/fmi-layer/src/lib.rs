@@ -7,20 +7,20 @@
 //! # A cdylib FMU crate
 //! ```ignore
 //! // src/lib.rs
-//! fmi2_slave::export_fmi2!(my_crate::MyModel);
+//! fmi_layer::export_fmi2!(my_crate::MyModel);
 //! ```
 //! `Cargo.toml` needs `crate-type = ["cdylib", "rlib"]`. rustc exports only `#[no_mangle]`
 //! functions from a cdylib, but that includes those of dependencies (fmi-sys has one); to
 //! export exactly the FMI functions, the crate's `build.rs` passes the version script
-//! `crates/fmi2-slave/fmi2.map` (also [`VERSION_SCRIPT`]) to the linker:
+//! `crates/fmi-layer/fmi2.map` (also [`VERSION_SCRIPT`]) to the linker:
 //! ```ignore
 //! fn main() {
-//!     let map = concat!(env!("CARGO_MANIFEST_DIR"), "/crates/fmi2-slave/fmi2.map");
+//!     let map = concat!(env!("CARGO_MANIFEST_DIR"), "/crates/fmi-layer/fmi2.map");
 //!     println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={map}");
 //!     println!("cargo:rerun-if-changed={map}");
 //! }
 //! ```
-//! (adjust the path to where the crate lives relative to `crates/fmi2-slave`). `fmu-build`
+//! (adjust the path to where the crate lives relative to `crates/fmi-layer`). `fmu-build`
 //! checks the exported symbols of every packaged binary.
 
 #![deny(unsafe_op_in_unsafe_fn)]

@@ -6,7 +6,7 @@
 /// declaration order.
 ///
 /// ```ignore
-/// fmi2_slave::variable_table! {
+/// fmi_layer::variable_table! {
 ///     Q1 = 1, "Q1", Kind::Real { .. }, Input, Continuous, None, "Rotor torque", [];
 ///     M = 13, "M", Kind::Real { .. }, Output, Continuous, Some(Initial::Calculated), "Torque", [Q1];
 /// }

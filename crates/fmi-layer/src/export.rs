@@ -39,7 +39,7 @@ pub const EXPORTED_FUNCTIONS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
-/// The linker version script `crates/fmi2-slave/fmi2.map`: exports exactly the FMI functions
+/// The linker version script `crates/fmi-layer/fmi2.map`: exports exactly the FMI functions
 /// and hides every other symbol. See [`crate`] for the `build.rs` line that applies it.
 pub const VERSION_SCRIPT: &str = include_str!("../fmi2.map");
 
@@ -49,8 +49,8 @@ pub const VERSION_SCRIPT: &str = include_str!("../fmi2.map");
 ///
 /// ```ignore
 /// pub struct MyModel { /* ... */ }
-/// impl fmi2_slave::Model for MyModel { /* ... */ }
-/// fmi2_slave::export_fmi2!(MyModel);
+/// impl fmi_layer::Model for MyModel { /* ... */ }
+/// fmi_layer::export_fmi2!(MyModel);
 /// ```
 #[macro_export]
 macro_rules! export_fmi2 {

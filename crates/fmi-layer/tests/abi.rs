@@ -5,8 +5,8 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-use fmi2_slave::abi::{self, sys};
-use fmi2_slave::{check_table, guid, model_description_xml, Model};
+use fmi_layer::abi::{self, sys};
+use fmi_layer::{check_table, guid, model_description_xml, Model};
 use toy_model::{vr, Oscillator};
 
 type M = Oscillator;
@@ -611,9 +611,9 @@ fn corrupted_and_truncated_states_are_rejected() {
 
 #[test]
 fn exported_symbols_are_the_fmi_functions() {
-    let names: Vec<&str> = fmi2_slave::EXPORTED_FUNCTIONS.to_vec();
+    let names: Vec<&str> = fmi_layer::EXPORTED_FUNCTIONS.to_vec();
     assert_eq!(names.len(), 34);
-    assert!(fmi2_slave::VERSION_SCRIPT.contains("fmi2*"));
+    assert!(fmi_layer::VERSION_SCRIPT.contains("fmi2*"));
     assert_eq!(unsafe { CStr::from_ptr(abi::get_version()) }, c"2.0");
     assert_eq!(
         unsafe { CStr::from_ptr(abi::get_types_platform()) },

@@ -104,7 +104,7 @@ fn initial_code(i: Option<Initial>) -> u64 {
 pub fn interface_hash<M: Model>() -> u128 {
     let info = M::info();
     let mut h = Hasher(FNV128_OFFSET);
-    h.str("fmi2-slave interface v1");
+    h.str("fmi-layer interface v1");
     h.str(info.model_name);
     h.str(info.model_identifier);
     h.str(info.description);
