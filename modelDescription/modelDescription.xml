@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Gearbox" guid="{336e2741-aa1f-e3d9-f5fb-e86cdc1bff34}" description="Torsional dynamics of a 1.5 MW wind-turbine drive train with a flexible sun-gear shaft: one planetary and two parallel stages, full 8-DOF chain or two-mass model, exact (matrix-exponential) or RK4 integration. Inputs Q1 (rotor torque) and Q2 (generator torque); outputs the dynamic transmission error, sun-shaft torque and acceleration, and the shaft speeds." author="Gearbox developers" version="0.1.0" generationTool="fmi-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="Gearbox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="Gearbox" guid="{637be9e0-5ff4-43ca-9d5f-63b51f20b110}" description="Torsional dynamics of a 1.5 MW wind-turbine drive train with a flexible sun-gear shaft: one planetary and two parallel stages, full 8-DOF chain or two-mass model, exact (matrix-exponential) or RK4 integration. Inputs Q1 (rotor torque) and Q2 (generator torque); outputs the dynamic transmission error, sun-shaft torque and acceleration, and the shaft speeds." author="Gearbox developers" version="0.1.0" generationTool="fmi-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="Gearbox" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="Gearbox" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1">
       <BaseUnit/>
@@ -234,17 +235,131 @@
     <ScalarVariable name="f[8]" valueReference="217" description="Natural frequency 8 (eq. 25); 0 for the two-mass model" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="Hz" min="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="x[1]" valueReference="300" description="Continuous state 1: rotor angle theta_rotor" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[2]" valueReference="301" description="Continuous state 2: deflection d_1 of chain body 2 from its rigid position s_1*theta_rotor (two-mass model: x[2] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[3]" valueReference="302" description="Continuous state 3: deflection d_2 of chain body 3 from its rigid position s_2*theta_rotor (two-mass model: x[2] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[4]" valueReference="303" description="Continuous state 4: deflection d_3 of chain body 4 from its rigid position s_3*theta_rotor (two-mass model: x[2] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[5]" valueReference="304" description="Continuous state 5: deflection d_4 of chain body 5 from its rigid position s_4*theta_rotor (two-mass model: x[2] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[6]" valueReference="305" description="Continuous state 6: deflection d_5 of chain body 6 from its rigid position s_5*theta_rotor (two-mass model: x[2] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[7]" valueReference="306" description="Continuous state 7: deflection d_6 of chain body 7 from its rigid position s_6*theta_rotor (two-mass model: x[2] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[8]" valueReference="307" description="Continuous state 8: deflection d_7 of chain body 8 from its rigid position s_7*theta_rotor (two-mass model: x[2] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad" nominal="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[9]" valueReference="308" description="Continuous state 9: rotor speed omega_rotor" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[10]" valueReference="309" description="Continuous state 10: deflection rate d_1' of chain body 2 (two-mass model: x[10] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[11]" valueReference="310" description="Continuous state 11: deflection rate d_2' of chain body 3 (two-mass model: x[10] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[12]" valueReference="311" description="Continuous state 12: deflection rate d_3' of chain body 4 (two-mass model: x[10] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[13]" valueReference="312" description="Continuous state 13: deflection rate d_4' of chain body 5 (two-mass model: x[10] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[14]" valueReference="313" description="Continuous state 14: deflection rate d_5' of chain body 6 (two-mass model: x[10] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[15]" valueReference="314" description="Continuous state 15: deflection rate d_6' of chain body 7 (two-mass model: x[10] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[16]" valueReference="315" description="Continuous state 16: deflection rate d_7' of chain body 8 (two-mass model: x[10] only; the others stay 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" nominal="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[1])" valueReference="320" description="Time derivative of x[1]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="62"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[2])" valueReference="321" description="Time derivative of x[2]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="63"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[3])" valueReference="322" description="Time derivative of x[3]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="64"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[4])" valueReference="323" description="Time derivative of x[4]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="65"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[5])" valueReference="324" description="Time derivative of x[5]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="66"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[6])" valueReference="325" description="Time derivative of x[6]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="67"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[7])" valueReference="326" description="Time derivative of x[7]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="68"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[8])" valueReference="327" description="Time derivative of x[8]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="69"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[9])" valueReference="328" description="Time derivative of x[9]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="70"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[10])" valueReference="329" description="Time derivative of x[10]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="71"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[11])" valueReference="330" description="Time derivative of x[11]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="72"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[12])" valueReference="331" description="Time derivative of x[12]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="73"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[13])" valueReference="332" description="Time derivative of x[13]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="74"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[14])" valueReference="333" description="Time derivative of x[14]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="75"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[15])" valueReference="334" description="Time derivative of x[15]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="76"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x[16])" valueReference="335" description="Time derivative of x[16]" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="77"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="3" dependencies=""/>
+      <Unknown index="3" dependencies="63 64 65 66 67 68 69" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed"/>
       <Unknown index="4" dependencies="1 2" dependenciesKind="fixed fixed"/>
-      <Unknown index="5" dependencies="1 2" dependenciesKind="fixed fixed"/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies="1 2" dependenciesKind="fixed fixed"/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
+      <Unknown index="5" dependencies="1 2 63 64 65 66 67 68 69" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="6" dependencies="63 64 65 66 67 68 69" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="7" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="8" dependencies="70" dependenciesKind="fixed"/>
+      <Unknown index="9" dependencies="70 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="78" dependencies="70" dependenciesKind="fixed"/>
+      <Unknown index="79" dependencies="71" dependenciesKind="fixed"/>
+      <Unknown index="80" dependencies="72" dependenciesKind="fixed"/>
+      <Unknown index="81" dependencies="73" dependenciesKind="fixed"/>
+      <Unknown index="82" dependencies="74" dependenciesKind="fixed"/>
+      <Unknown index="83" dependencies="75" dependenciesKind="fixed"/>
+      <Unknown index="84" dependencies="76" dependenciesKind="fixed"/>
+      <Unknown index="85" dependencies="77" dependenciesKind="fixed"/>
+      <Unknown index="86" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="87" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="88" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="89" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="90" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="91" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="92" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+      <Unknown index="93" dependencies="1 2 63 64 65 66 67 68 69 71 72 73 74 75 76 77" dependenciesKind="fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed fixed"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="3"/>
       <Unknown index="4"/>
@@ -266,6 +381,38 @@
       <Unknown index="59"/>
       <Unknown index="60"/>
       <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

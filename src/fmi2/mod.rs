@@ -7,7 +7,7 @@
 pub mod serial;
 pub mod table;
 
-use fmi_layer::table::{DefaultExperiment, ModelInfo, Variable};
+use fmi_layer::table::{ContinuousState, DefaultExperiment, ModelInfo, Variable};
 use fmi_layer::{Model, ModelError, ModelResult};
 
 use crate::model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
@@ -31,7 +31,70 @@ pub static INFO: ModelInfo = ModelInfo {
     can_interpolate_inputs: true,
     max_output_derivative_order: 1,
     documentation_html: include_str!("documentation.html"),
+    continuous_states: &CONTINUOUS_STATES,
+    provides_directional_derivative: true,
+    linear: true,
 };
+
+/// Number of Model Exchange states: those of the full 8-DOF chain. The two-mass model uses the
+/// subset [`fmi_index`] maps, so that an importer always sees 16 states whatever `model` is.
+pub const N_STATES: usize = 16;
+/// Degrees of freedom of the full chain, the first half of [`N_STATES`].
+const FULL_DOF: usize = N_STATES / 2;
+
+/// Nominal magnitudes for a variable-step solver: the rotor angle and speed ~1, the
+/// deflections ~1e-4 rad, their rates ~1e-2 rad/s.
+const fn nominal(k: usize) -> f64 {
+    match k {
+        0 | FULL_DOF => 1.0,
+        1..FULL_DOF => 1e-4,
+        _ => 1e-2,
+    }
+}
+
+const fn state(k: usize) -> ContinuousState {
+    ContinuousState {
+        state: Var::X1 as u32 + k as u32,
+        derivative: Var::DX1 as u32 + k as u32,
+        nominal: nominal(k),
+    }
+}
+
+/// The states x[1..16] with their derivatives der(x[k]).
+static CONTINUOUS_STATES: [ContinuousState; N_STATES] = {
+    let mut all = [state(0); N_STATES];
+    let mut k = 1;
+    while k < N_STATES {
+        all[k] = state(k);
+        k += 1;
+    }
+    all
+};
+
+/// Index in the model's state vector (2n entries, n degrees of freedom) of Model Exchange state
+/// `k` (0-based, x[k+1]): positions x[1..n] and speeds x[9..8+n]; `None` for the states the
+/// two-mass model does not use (they stay 0 with derivative 0).
+pub fn fmi_index(k: usize, dof: usize) -> Option<usize> {
+    if k < FULL_DOF {
+        (k < dof).then_some(k)
+    } else {
+        let j = k - FULL_DOF;
+        (j < dof).then_some(dof + j)
+    }
+}
+
+/// The Model Exchange state `k` a value reference names, and whether it is its derivative.
+fn state_of(var: Var) -> Option<(usize, bool)> {
+    let vr = var as u32;
+    let (x0, dx0, n) = (Var::X1 as u32, Var::DX1 as u32, N_STATES as u32);
+    if (x0..x0 + n).contains(&vr) {
+        Some(((vr - x0) as usize, false))
+    } else if (dx0..dx0 + n).contains(&vr) {
+        Some(((vr - dx0) as usize, true))
+    } else {
+        None
+    }
+}
 
 /// The Gearbox FMU instance: the parameters and inputs set so far and, from initialization on,
 /// the running [`Drivetrain`].
@@ -67,6 +130,10 @@ fn sim_error(e: crate::Error) -> ModelError {
     ModelError::error(e.to_string())
 }
 
+fn unknown_vr(vr: u32) -> ModelError {
+    ModelError::error(format!("value reference {vr} is not a variable of Gearbox"))
+}
+
 fn unknown(vr: u32, what: &str) -> ModelError {
     ModelError::error(format!(
         "value reference {vr} is not a {what} variable of Gearbox"
@@ -74,6 +141,25 @@ fn unknown(vr: u32, what: &str) -> ModelError {
 }
 
 impl GearboxFmu {
+    /// State `k` (or its derivative) of the model now, 0 for a state the model does not use.
+    fn state_value(&self, k: usize, derivative: bool) -> ModelResult<f64> {
+        let sim = self.current()?;
+        let Some(i) = fmi_index(k, sim.system().dof) else {
+            return Ok(0.0);
+        };
+        Ok(if derivative {
+            sim.system().derivative(&sim.state(), &sim.inputs())[i]
+        } else {
+            sim.state()[i]
+        })
+    }
+
+    fn running(&self) -> ModelResult<&Drivetrain> {
+        self.sim
+            .as_ref()
+            .ok_or_else(|| ModelError::error("the model is not initialized"))
+    }
+
     /// The parameters as they will be (or were) used, with the geometry switch applied.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -224,6 +310,9 @@ impl Model for GearboxFmu {
         let ratios = || crate::model::geometry::Ratios::from_parameters(p);
         if let Some(which) = output_of(var) {
             return output(which);
+        }
+        if let Some((k, derivative)) = state_of(var) {
+            return self.state_value(k, derivative);
         }
         Ok(match var {
             Var::Q1 => self.sim.as_ref().map_or(self.inputs[0], |s| s.inputs()[0]),
@@ -428,6 +517,101 @@ impl Model for GearboxFmu {
             )));
         }
         Ok(self.current()?.output_rate(which))
+    }
+
+    fn get_continuous_states(&self, x: &mut [f64]) -> ModelResult<()> {
+        let sim = self.running()?;
+        let (z, n) = (sim.state(), sim.system().dof);
+        for (k, xk) in x.iter_mut().enumerate() {
+            *xk = fmi_index(k, n).map_or(0.0, |i| z[i]);
+        }
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult<()> {
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or_else(|| ModelError::error("the model is not initialized"))?;
+        let n = sim.system().dof;
+        let z: Vec<f64> = (0..2 * n)
+            .map(|i| {
+                let k = if i < n { i } else { FULL_DOF + i - n };
+                x[k]
+            })
+            .collect();
+        sim.set_state(&z).map_err(sim_error)
+    }
+
+    fn get_derivatives(&self, dx: &mut [f64]) -> ModelResult<()> {
+        let sim = self.running()?;
+        let zdot = sim.system().derivative(&sim.state(), &sim.inputs());
+        let n = sim.system().dof;
+        for (k, d) in dx.iter_mut().enumerate() {
+            *d = fmi_index(k, n).map_or(0.0, |i| zdot[i]);
+        }
+        Ok(())
+    }
+
+    fn set_time(&mut self, t: f64) -> ModelResult<()> {
+        if let Some(sim) = &mut self.sim {
+            sim.set_time(t);
+        }
+        Ok(())
+    }
+
+    /// Exact partial derivatives of the linear system: A and B for the state derivatives, the
+    /// output map C and D for the outputs (each output evaluated at a unit state or input, which
+    /// is exact for y = C x + D u).
+    fn partial_derivative(&self, unknown: u32, known: u32) -> ModelResult<f64> {
+        let sim = self.current()?;
+        let sys = sim.system();
+        let n = sys.dof;
+        let nx = sys.states();
+        let known_var = Var::from_vr(known).ok_or_else(|| unknown_vr(known))?;
+        // The known as a unit vector in (x, u); None: a state the model does not use.
+        let (kx, ku) = match known_var {
+            Var::Q1 => (None, Some(0)),
+            Var::Q2 => (None, Some(1)),
+            v => match state_of(v) {
+                Some((k, false)) => match fmi_index(k, n) {
+                    Some(i) => (Some(i), None),
+                    None => return Ok(0.0),
+                },
+                _ => {
+                    return Err(ModelError::error(format!(
+                        "{known_var:?} is neither an input nor a continuous state"
+                    )))
+                }
+            },
+        };
+        let unknown_var = Var::from_vr(unknown).ok_or_else(|| unknown_vr(unknown))?;
+        if let Some(which) = output_of(unknown_var) {
+            let mut x = vec![0.0; nx];
+            let mut u = [0.0; 2];
+            if let Some(i) = kx {
+                x[i] = 1.0;
+            }
+            if let Some(j) = ku {
+                u[j] = 1.0;
+            }
+            return Ok(sys.output(which, &x, &u));
+        }
+        match state_of(unknown_var) {
+            Some((k, true)) => {
+                let Some(row) = fmi_index(k, n) else {
+                    return Ok(0.0);
+                };
+                Ok(match (kx, ku) {
+                    (Some(i), _) => sys.a[(row, i)],
+                    (_, Some(j)) => sys.b[(row, j)],
+                    _ => 0.0,
+                })
+            }
+            _ => Err(ModelError::error(format!(
+                "{unknown_var:?} is neither an output nor a state derivative"
+            ))),
+        }
     }
 
     fn serialize(&self) -> Vec<u8> {

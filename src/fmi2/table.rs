@@ -27,19 +27,19 @@ fmi_layer::variable_table! {
         "Generator electromagnetic torque on the high-speed shaft, positive braking", [];
 
     Delta = 10, "delta", calculated("rad", None), Output, Continuous, CALC,
-        "Dynamic transmission error theta_gen - N*theta_rotor at the generator shaft (eq. 19)", [];
+        "Dynamic transmission error theta_gen - N*theta_rotor at the generator shaft (eq. 19)", [X2, X3, X4, X5, X6, X7, X8];
     DeltaSync = 11, "delta_sync", calculated("rad", None), Output, Continuous, CALC,
         "Quasi-static (synchronization) part of delta under the present inputs (eq. 23, corrected)", [Q1, Q2];
     DeltaVib = 12, "delta_vib", calculated("rad", None), Output, Continuous, CALC,
-        "Free-vibration part of delta, delta - delta_sync (eq. 23, corrected)", [Q1, Q2];
+        "Free-vibration part of delta, delta - delta_sync (eq. 23, corrected)", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8];
     M = 13, "M", calculated("N.m", None), Output, Continuous, CALC,
-        "Sun-shaft torque k_s*(theta_sun - theta_4), positive when carrying driving torque (eq. 24)", [];
+        "Sun-shaft torque k_s*(theta_sun - theta_4), positive when carrying driving torque (eq. 24)", [X2, X3, X4, X5, X6, X7, X8];
     AlphaSun = 14, "alpha_sun", calculated("rad/s2", None), Output, Continuous, CALC,
-        "Angular acceleration of the sun gear", [Q1, Q2];
+        "Angular acceleration of the sun gear", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
     OmegaRotor = 15, "omega_rotor", calculated("rad/s", None), Output, Continuous, CALC,
-        "Rotor speed, for a coupled rotor model", [];
+        "Rotor speed, for a coupled rotor model", [X9];
     OmegaGen = 16, "omega_gen", calculated("rad/s", None), Output, Continuous, CALC,
-        "Generator-shaft speed, for a coupled generator model", [];
+        "Generator-shaft speed, for a coupled generator model", [X9, X10, X11, X12, X13, X14, X15, X16];
 
     Model = 100, "model", integer(2, 1, Some(2)), Parameter, Fixed, None,
         "Model: 1 = two-mass reduced model (paper section 4), 2 = full 8-DOF chain (paper section 3)", [];
@@ -129,6 +129,73 @@ fmi_layer::variable_table! {
         "Natural frequency 7 (eq. 25); 0 for the two-mass model", [];
     F8 = 217, "f[8]", calculated("Hz", POS), CalculatedParameter, Fixed, CALC,
         "Natural frequency 8 (eq. 25); 0 for the two-mass model", [];
+
+    // Model Exchange: the continuous states x = [theta_rotor, d_1..d_7, omega_rotor, d_1'..d_7']
+    // (rigid-relative coordinates, docs/model.md); the two-mass model uses x[1], x[2], x[9], x[10].
+    X1 = 300, "x[1]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 1: rotor angle theta_rotor", [];
+    X2 = 301, "x[2]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 2: deflection d_1 of chain body 2 from its rigid position s_1*theta_rotor (two-mass model: x[2] only; the others stay 0)", [];
+    X3 = 302, "x[3]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 3: deflection d_2 of chain body 3 from its rigid position s_2*theta_rotor (two-mass model: x[2] only; the others stay 0)", [];
+    X4 = 303, "x[4]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 4: deflection d_3 of chain body 4 from its rigid position s_3*theta_rotor (two-mass model: x[2] only; the others stay 0)", [];
+    X5 = 304, "x[5]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 5: deflection d_4 of chain body 5 from its rigid position s_4*theta_rotor (two-mass model: x[2] only; the others stay 0)", [];
+    X6 = 305, "x[6]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 6: deflection d_5 of chain body 6 from its rigid position s_5*theta_rotor (two-mass model: x[2] only; the others stay 0)", [];
+    X7 = 306, "x[7]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 7: deflection d_6 of chain body 7 from its rigid position s_6*theta_rotor (two-mass model: x[2] only; the others stay 0)", [];
+    X8 = 307, "x[8]", calculated("rad", None), Local, Continuous, CALC,
+        "Continuous state 8: deflection d_7 of chain body 8 from its rigid position s_7*theta_rotor (two-mass model: x[2] only; the others stay 0)", [];
+    X9 = 308, "x[9]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 9: rotor speed omega_rotor", [];
+    X10 = 309, "x[10]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 10: deflection rate d_1' of chain body 2 (two-mass model: x[10] only; the others stay 0)", [];
+    X11 = 310, "x[11]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 11: deflection rate d_2' of chain body 3 (two-mass model: x[10] only; the others stay 0)", [];
+    X12 = 311, "x[12]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 12: deflection rate d_3' of chain body 4 (two-mass model: x[10] only; the others stay 0)", [];
+    X13 = 312, "x[13]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 13: deflection rate d_4' of chain body 5 (two-mass model: x[10] only; the others stay 0)", [];
+    X14 = 313, "x[14]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 14: deflection rate d_5' of chain body 6 (two-mass model: x[10] only; the others stay 0)", [];
+    X15 = 314, "x[15]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 15: deflection rate d_6' of chain body 7 (two-mass model: x[10] only; the others stay 0)", [];
+    X16 = 315, "x[16]", calculated("rad/s", None), Local, Continuous, CALC,
+        "Continuous state 16: deflection rate d_7' of chain body 8 (two-mass model: x[10] only; the others stay 0)", [];
+    DX1 = 320, "der(x[1])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[1]", [X9];
+    DX2 = 321, "der(x[2])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[2]", [X10];
+    DX3 = 322, "der(x[3])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[3]", [X11];
+    DX4 = 323, "der(x[4])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[4]", [X12];
+    DX5 = 324, "der(x[5])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[5]", [X13];
+    DX6 = 325, "der(x[6])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[6]", [X14];
+    DX7 = 326, "der(x[7])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[7]", [X15];
+    DX8 = 327, "der(x[8])", calculated("rad/s", None), Local, Continuous, CALC,
+        "Time derivative of x[8]", [X16];
+    DX9 = 328, "der(x[9])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[9]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
+    DX10 = 329, "der(x[10])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[10]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
+    DX11 = 330, "der(x[11])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[11]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
+    DX12 = 331, "der(x[12])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[12]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
+    DX13 = 332, "der(x[13])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[13]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
+    DX14 = 333, "der(x[14])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[14]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
+    DX15 = 334, "der(x[15])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[15]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
+    DX16 = 335, "der(x[16])", calculated("rad/s2", None), Local, Continuous, CALC,
+        "Time derivative of x[16]", [Q1, Q2, X2, X3, X4, X5, X6, X7, X8, X10, X11, X12, X13, X14, X15, X16];
 }
 
 /// The units the table uses, with their SI base-unit exponents.
@@ -148,12 +215,13 @@ pub static UNITS: &[UnitDefinition] = &[
     UnitDefinition::si("Hz", 0, 0, -1, 0),
 ];
 
-/// The variable table as a Markdown table (name, causality, type, start, unit, description), for
+/// The variable table as a Markdown table (name, causality, type, start, unit, min, max,
+/// description), for
 /// the README; a test keeps the README's copy equal to it.
 pub fn markdown() -> String {
     use std::fmt::Write;
     let mut out = String::from(
-        "| name | causality | type | start | unit | description |\n|---|---|---|---|---|---|\n",
+        "| name | causality | type | start | unit | min | max | description |\n|---|---|---|---|---|---|---|---|\n",
     );
     for v in VARIABLES {
         let text = |x: Option<String>| x.unwrap_or_else(|| "–".into());

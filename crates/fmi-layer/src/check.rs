@@ -4,7 +4,7 @@
 use std::collections::HashSet;
 
 use crate::instance::{causality_name, variability_name};
-use crate::table::{Causality, Initial, Kind, Variability, Variable};
+use crate::table::{Causality, Initial, Kind, VarType, Variability, Variable};
 use crate::Model;
 
 /// The `initial` the standard assumes when the table gives none (`None`: the attribute is not
@@ -224,10 +224,11 @@ pub fn check_table<M: Model>() -> Result<(), Vec<String>> {
         }
         let mut seen = HashSet::new();
         for &d in v.depends_on {
+            let is_state = info.continuous_states.iter().any(|s| s.state == d);
             match vars.iter().find(|w| w.value_reference == d) {
-                Some(w) if w.causality == Causality::Input => {}
+                Some(w) if w.causality == Causality::Input || is_state => {}
                 Some(w) => p(format!(
-                    "{n} depends on {} (value reference {d}), which is not an input",
+                    "{n} depends on {} (value reference {d}), which is neither an input nor a continuous state",
                     w.name
                 )),
                 None => p(format!("{n} depends on unknown value reference {d}")),
@@ -235,6 +236,34 @@ pub fn check_table<M: Model>() -> Result<(), Vec<String>> {
             if !seen.insert(d) {
                 p(format!("{n} lists dependency {d} twice"));
             }
+        }
+    }
+    let mut seen_states = HashSet::new();
+    for (k, s) in info.continuous_states.iter().enumerate() {
+        for (role, vr) in [("state", s.state), ("derivative", s.derivative)] {
+            match vars.iter().find(|w| w.value_reference == vr) {
+                Some(w)
+                    if w.kind.var_type() == VarType::Real
+                        && w.variability == Variability::Continuous => {}
+                Some(w) => p(format!(
+                    "continuous state {k}: {role} {} is not a continuous Real",
+                    w.name
+                )),
+                None => p(format!(
+                    "continuous state {k}: {role} value reference {vr} is not in the table"
+                )),
+            }
+            if !seen_states.insert(vr) {
+                p(format!(
+                    "continuous state {k}: value reference {vr} is used twice"
+                ));
+            }
+        }
+        if !(s.nominal.is_finite() && s.nominal > 0.0) {
+            p(format!(
+                "continuous state {k}: nominal {} must be finite and > 0",
+                s.nominal
+            ));
         }
     }
     if problems.is_empty() {

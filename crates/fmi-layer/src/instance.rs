@@ -1,8 +1,10 @@
-//! The instance of a model and its FMI 2.0 Co-Simulation state machine, in safe Rust.
+//! The instance of a model and its state machine, in safe Rust, for every interface the layer
+//! exports: FMI 2.0 Co-Simulation and Model Exchange, FMI 3.0 Co-Simulation and Model Exchange.
 //!
-//! The ABI layer ([`crate::abi`]) turns raw pointers into slices and strings and calls the methods
-//! here; every method returns a `Result` whose error names the function, the variable and the
-//! reason. The error is logged once, at the boundary.
+//! The ABI fronts ([`crate::fmi2::abi`], [`crate::fmi3::abi`]) turn raw pointers into slices and
+//! strings and call the methods here; every method returns a `Result` whose error names the
+//! function, the variable and the reason. The error is logged once, at the boundary. Nothing
+//! here knows a C type: the fronts map [`Status`] and the state names to their version.
 //!
 //! # Behaviour
 //! - Every function has a mask of the states it may be called in ([`Func::mask`]); a call in any
@@ -101,7 +103,42 @@ impl std::error::Error for FmiError {}
 /// Result of an instance method.
 pub type FmiResult<T = ()> = Result<T, FmiError>;
 
-/// The states of an FMI 2.0 Co-Simulation slave (as in the Modelica Reference FMUs).
+/// Which FMI version and interface type an instance was created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// FMI 2.0 Co-Simulation (`fmi2CoSimulation`).
+    Fmi2Cs,
+    /// FMI 2.0 Model Exchange (`fmi2ModelExchange`).
+    Fmi2Me,
+    /// FMI 3.0 Co-Simulation (`fmi3InstantiateCoSimulation`).
+    Fmi3Cs,
+    /// FMI 3.0 Model Exchange (`fmi3InstantiateModelExchange`).
+    Fmi3Me,
+}
+
+impl Interface {
+    /// Whether the importer integrates the continuous states (Model Exchange).
+    pub fn is_me(self) -> bool {
+        matches!(self, Interface::Fmi2Me | Interface::Fmi3Me)
+    }
+    /// Whether this is an FMI 3.0 interface.
+    pub fn is_fmi3(self) -> bool {
+        matches!(self, Interface::Fmi3Cs | Interface::Fmi3Me)
+    }
+    /// The interface's name in log messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::Fmi2Cs => "FMI 2.0 Co-Simulation",
+            Interface::Fmi2Me => "FMI 2.0 Model Exchange",
+            Interface::Fmi3Cs => "FMI 3.0 Co-Simulation",
+            Interface::Fmi3Me => "FMI 3.0 Model Exchange",
+        }
+    }
+}
+
+/// The states of an instance (as in the Modelica Reference FMUs, whose state enum also covers
+/// every version's modes). Co-Simulation uses StepComplete (FMI 3.0: Step Mode), Model Exchange
+/// EventMode and ContinuousTimeMode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FmiState {
     /// Before `fmi2Instantiate` / after `fmi2FreeInstance`.
@@ -125,10 +162,14 @@ pub enum FmiState {
     /// Not recoverable (never entered: instances are independent, so a failing instance is
     /// put in `Error`).
     Fatal,
+    /// Model Exchange (and FMI 3.0 Co-Simulation with `eventModeUsed`): Event Mode.
+    EventMode,
+    /// Model Exchange: Continuous-Time Mode, where the importer integrates the states.
+    ContinuousTimeMode,
 }
 
 impl FmiState {
-    const ALL: [FmiState; 10] = [
+    const ALL: [FmiState; 12] = [
         FmiState::StartAndEnd,
         FmiState::Instantiated,
         FmiState::InitializationMode,
@@ -139,6 +180,8 @@ impl FmiState {
         FmiState::Terminated,
         FmiState::Error,
         FmiState::Fatal,
+        FmiState::EventMode,
+        FmiState::ContinuousTimeMode,
     ];
 
     /// The bit of this state in a [`Func::mask`].
@@ -164,6 +207,8 @@ const STEP_FAILED: u32 = FmiState::StepFailed.bit();
 const STEP_CANCELED: u32 = FmiState::StepCanceled.bit();
 const TERMINATED: u32 = FmiState::Terminated.bit();
 const ERROR: u32 = FmiState::Error.bit();
+const EVENT: u32 = FmiState::EventMode.bit();
+const CONT: u32 = FmiState::ContinuousTimeMode.bit();
 
 /// Every state in which the instance exists and is not fatally broken.
 const ALIVE: u32 = INSTANTIATED
@@ -173,16 +218,36 @@ const ALIVE: u32 = INSTANTIATED
     | STEP_FAILED
     | STEP_CANCELED
     | TERMINATED
-    | ERROR;
+    | ERROR
+    | EVENT
+    | CONT;
 /// The states in which values may be read.
-const READABLE: u32 =
-    INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-/// The states an FMU state snapshot can have been taken in (and so can be restored to):
-/// StepCanceled is never entered (steps are synchronous), so a serialized state claiming it
-/// is forged and rejected.
-const SNAPSHOT_STATES: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+const READABLE: u32 = INSTANTIATED
+    | INIT
+    | STEP_COMPLETE
+    | STEP_FAILED
+    | STEP_CANCELED
+    | TERMINATED
+    | ERROR
+    | EVENT
+    | CONT;
 
-/// The FMI functions that act on an instance.
+/// The states an instance of `iface` can be in after instantiation (and so the states an FMU
+/// state snapshot of it can claim): StepCanceled is never entered (steps are synchronous), so a
+/// serialized state claiming it is forged and rejected; a Co-Simulation state restored into a
+/// Model Exchange instance, or the reverse, is rejected too.
+fn reachable(iface: Interface) -> u32 {
+    match iface {
+        Interface::Fmi2Cs => INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR,
+        Interface::Fmi3Cs => INSTANTIATED | INIT | EVENT | STEP_COMPLETE | TERMINATED | ERROR,
+        Interface::Fmi2Me | Interface::Fmi3Me => {
+            INSTANTIATED | INIT | EVENT | CONT | TERMINATED | ERROR
+        }
+    }
+}
+
+/// The FMI functions that act on an instance, by what they do; [`Func::name_in`] gives the C
+/// name of each in each version (`fmi2GetReal` / `fmi3GetFloat64`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[allow(missing_docs)]
 pub enum Func {
@@ -218,49 +283,155 @@ pub enum Func {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    // Model Exchange (FMI 2.0 and 3.0)
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+    // FMI 3.0 only
+    EnterStepMode,
+    GetNumberOfContinuousStates,
+    GetNumberOfEventIndicators,
+    GetVariableDependencies,
+    GetAdjointDerivative,
+    EnterConfigurationMode,
+    ExitConfigurationMode,
+    EvaluateDiscreteStates,
+    /// A getter or setter of a type no variable of the table has (FMI 3.0 `fmi3GetFloat32`,
+    /// `fmi3SetBinary`, clocks, ...): only the empty call succeeds.
+    OtherType,
+    /// A function of an interface the FMU does not implement (FMI 3.0 Scheduled Execution).
+    Unsupported,
 }
 
 impl Func {
-    /// The C name of the function, e.g. `fmi2DoStep`.
+    /// The FMI 2.0 C name of the function, e.g. `fmi2DoStep`.
     pub fn name(self) -> &'static str {
-        match self {
-            Func::SetDebugLogging => "fmi2SetDebugLogging",
-            Func::Instantiate => "fmi2Instantiate",
-            Func::FreeInstance => "fmi2FreeInstance",
-            Func::SetupExperiment => "fmi2SetupExperiment",
-            Func::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Func::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Func::Terminate => "fmi2Terminate",
-            Func::Reset => "fmi2Reset",
-            Func::GetReal => "fmi2GetReal",
-            Func::GetInteger => "fmi2GetInteger",
-            Func::GetBoolean => "fmi2GetBoolean",
-            Func::GetString => "fmi2GetString",
-            Func::SetReal => "fmi2SetReal",
-            Func::SetInteger => "fmi2SetInteger",
-            Func::SetBoolean => "fmi2SetBoolean",
-            Func::SetString => "fmi2SetString",
-            Func::GetFMUstate => "fmi2GetFMUstate",
-            Func::SetFMUstate => "fmi2SetFMUstate",
-            Func::FreeFMUstate => "fmi2FreeFMUstate",
-            Func::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-            Func::SerializeFMUstate => "fmi2SerializeFMUstate",
-            Func::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
-            Func::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Func::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Func::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Func::DoStep => "fmi2DoStep",
-            Func::CancelStep => "fmi2CancelStep",
-            Func::GetStatus => "fmi2GetStatus",
-            Func::GetRealStatus => "fmi2GetRealStatus",
-            Func::GetIntegerStatus => "fmi2GetIntegerStatus",
-            Func::GetBooleanStatus => "fmi2GetBooleanStatus",
-            Func::GetStringStatus => "fmi2GetStringStatus",
+        self.name_in(Interface::Fmi2Cs)
+    }
+
+    /// The C name of the function in the version of `iface`.
+    pub fn name_in(self, iface: Interface) -> &'static str {
+        let (two, three) = match self {
+            Func::SetDebugLogging => ("fmi2SetDebugLogging", "fmi3SetDebugLogging"),
+            Func::Instantiate => ("fmi2Instantiate", "fmi3Instantiate"),
+            Func::FreeInstance => ("fmi2FreeInstance", "fmi3FreeInstance"),
+            Func::SetupExperiment => ("fmi2SetupExperiment", "fmi3EnterInitializationMode"),
+            Func::EnterInitializationMode => {
+                ("fmi2EnterInitializationMode", "fmi3EnterInitializationMode")
+            }
+            Func::ExitInitializationMode => {
+                ("fmi2ExitInitializationMode", "fmi3ExitInitializationMode")
+            }
+            Func::Terminate => ("fmi2Terminate", "fmi3Terminate"),
+            Func::Reset => ("fmi2Reset", "fmi3Reset"),
+            Func::GetReal => ("fmi2GetReal", "fmi3GetFloat64"),
+            Func::GetInteger => ("fmi2GetInteger", "fmi3GetInt32"),
+            Func::GetBoolean => ("fmi2GetBoolean", "fmi3GetBoolean"),
+            Func::GetString => ("fmi2GetString", "fmi3GetString"),
+            Func::SetReal => ("fmi2SetReal", "fmi3SetFloat64"),
+            Func::SetInteger => ("fmi2SetInteger", "fmi3SetInt32"),
+            Func::SetBoolean => ("fmi2SetBoolean", "fmi3SetBoolean"),
+            Func::SetString => ("fmi2SetString", "fmi3SetString"),
+            Func::GetFMUstate => ("fmi2GetFMUstate", "fmi3GetFMUState"),
+            Func::SetFMUstate => ("fmi2SetFMUstate", "fmi3SetFMUState"),
+            Func::FreeFMUstate => ("fmi2FreeFMUstate", "fmi3FreeFMUState"),
+            Func::SerializedFMUstateSize => {
+                ("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize")
+            }
+            Func::SerializeFMUstate => ("fmi2SerializeFMUstate", "fmi3SerializeFMUState"),
+            Func::DeSerializeFMUstate => ("fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState"),
+            Func::GetDirectionalDerivative => (
+                "fmi2GetDirectionalDerivative",
+                "fmi3GetDirectionalDerivative",
+            ),
+            Func::SetRealInputDerivatives => {
+                ("fmi2SetRealInputDerivatives", "fmi3SetRealInputDerivatives")
+            }
+            Func::GetRealOutputDerivatives => {
+                ("fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives")
+            }
+            Func::DoStep => ("fmi2DoStep", "fmi3DoStep"),
+            Func::CancelStep => ("fmi2CancelStep", "fmi3CancelStep"),
+            Func::GetStatus => ("fmi2GetStatus", "fmi3GetStatus"),
+            Func::GetRealStatus => ("fmi2GetRealStatus", "fmi3GetRealStatus"),
+            Func::GetIntegerStatus => ("fmi2GetIntegerStatus", "fmi3GetIntegerStatus"),
+            Func::GetBooleanStatus => ("fmi2GetBooleanStatus", "fmi3GetBooleanStatus"),
+            Func::GetStringStatus => ("fmi2GetStringStatus", "fmi3GetStringStatus"),
+            Func::EnterEventMode => ("fmi2EnterEventMode", "fmi3EnterEventMode"),
+            Func::NewDiscreteStates => ("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates"),
+            Func::EnterContinuousTimeMode => {
+                ("fmi2EnterContinuousTimeMode", "fmi3EnterContinuousTimeMode")
+            }
+            Func::CompletedIntegratorStep => {
+                ("fmi2CompletedIntegratorStep", "fmi3CompletedIntegratorStep")
+            }
+            Func::SetTime => ("fmi2SetTime", "fmi3SetTime"),
+            Func::SetContinuousStates => ("fmi2SetContinuousStates", "fmi3SetContinuousStates"),
+            Func::GetDerivatives => ("fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"),
+            Func::GetEventIndicators => ("fmi2GetEventIndicators", "fmi3GetEventIndicators"),
+            Func::GetContinuousStates => ("fmi2GetContinuousStates", "fmi3GetContinuousStates"),
+            Func::GetNominalsOfContinuousStates => (
+                "fmi2GetNominalsOfContinuousStates",
+                "fmi3GetNominalsOfContinuousStates",
+            ),
+            Func::EnterStepMode => ("fmi2EnterStepMode", "fmi3EnterStepMode"),
+            Func::GetNumberOfContinuousStates => (
+                "fmi2GetNumberOfContinuousStates",
+                "fmi3GetNumberOfContinuousStates",
+            ),
+            Func::GetNumberOfEventIndicators => (
+                "fmi2GetNumberOfEventIndicators",
+                "fmi3GetNumberOfEventIndicators",
+            ),
+            Func::GetVariableDependencies => {
+                ("fmi2GetVariableDependencies", "fmi3GetVariableDependencies")
+            }
+            Func::GetAdjointDerivative => ("fmi2GetAdjointDerivative", "fmi3GetAdjointDerivative"),
+            Func::EnterConfigurationMode => {
+                ("fmi2EnterConfigurationMode", "fmi3EnterConfigurationMode")
+            }
+            Func::ExitConfigurationMode => {
+                ("fmi2ExitConfigurationMode", "fmi3ExitConfigurationMode")
+            }
+            Func::EvaluateDiscreteStates => {
+                ("fmi2EvaluateDiscreteStates", "fmi3EvaluateDiscreteStates")
+            }
+            Func::OtherType => ("fmi2 getter or setter", "fmi3 getter or setter"),
+            Func::Unsupported => ("fmi2 function", "fmi3 function"),
+        };
+        if iface.is_fmi3() {
+            three
+        } else {
+            two
         }
     }
 
-    /// The states in which the function may be called (bits of [`FmiState::bit`]).
+    /// The states in which the function may be called in FMI 2.0 Co-Simulation (bits of
+    /// [`FmiState::bit`]).
     pub fn mask(self) -> u32 {
+        self.mask_in(Interface::Fmi2Cs)
+    }
+
+    /// The states in which the function may be called by an instance of `iface`; 0 where the
+    /// function does not belong to the interface (a Co-Simulation function called on a Model
+    /// Exchange instance, or the reverse).
+    pub fn mask_in(self, iface: Interface) -> u32 {
+        match iface {
+            Interface::Fmi2Cs => self.mask_fmi2_cs(),
+            Interface::Fmi2Me => self.mask_fmi2_me(),
+            Interface::Fmi3Cs => self.mask_fmi3(false),
+            Interface::Fmi3Me => self.mask_fmi3(true),
+        }
+    }
+
+    fn mask_fmi2_cs(self) -> u32 {
         match self {
             Func::SetDebugLogging => ALIVE,
             // not while an asynchronous step runs (FMI 2.0 section 4.2.4)
@@ -293,7 +464,99 @@ impl Func {
             | Func::GetIntegerStatus
             | Func::GetBooleanStatus
             | Func::GetStringStatus => STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
+            _ => 0,
         }
+    }
+
+    /// FMI 2.0 section 3.2.3 (the Model Exchange state machine).
+    fn mask_fmi2_me(self) -> u32 {
+        match self {
+            Func::SetDebugLogging | Func::FreeInstance | Func::Reset => ALIVE,
+            Func::Instantiate => START_AND_END,
+            Func::SetupExperiment | Func::EnterInitializationMode => INSTANTIATED,
+            Func::ExitInitializationMode => INIT,
+            Func::Terminate => EVENT | CONT,
+            Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => READABLE,
+            Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => {
+                INSTANTIATED | INIT | EVENT | CONT
+            }
+            Func::GetFMUstate
+            | Func::SetFMUstate
+            | Func::FreeFMUstate
+            | Func::SerializedFMUstateSize
+            | Func::SerializeFMUstate
+            | Func::DeSerializeFMUstate => READABLE,
+            Func::GetDirectionalDerivative => INIT | EVENT | CONT | TERMINATED | ERROR,
+            Func::EnterEventMode => EVENT | CONT,
+            Func::NewDiscreteStates | Func::EnterContinuousTimeMode => EVENT,
+            Func::CompletedIntegratorStep | Func::SetContinuousStates => CONT,
+            Func::SetTime => EVENT | CONT,
+            Func::GetDerivatives | Func::GetContinuousStates => EVENT | CONT | TERMINATED | ERROR,
+            Func::GetEventIndicators => INIT | EVENT | CONT | TERMINATED | ERROR,
+            Func::GetNominalsOfContinuousStates => INSTANTIATED | EVENT | CONT | TERMINATED | ERROR,
+            _ => 0,
+        }
+    }
+
+    /// FMI 3.0 sections 3.2 (Model Exchange) and 4.2 (Co-Simulation); the FMU has no
+    /// structural parameters, clocks or event indicators.
+    fn mask_fmi3(self, me: bool) -> u32 {
+        let readable = READABLE & !STEP_FAILED & !STEP_CANCELED;
+        let common = match self {
+            Func::SetDebugLogging | Func::FreeInstance | Func::Reset => ALIVE,
+            Func::Instantiate => START_AND_END,
+            Func::EnterInitializationMode => INSTANTIATED,
+            Func::ExitInitializationMode => INIT,
+            Func::GetReal
+            | Func::GetInteger
+            | Func::GetBoolean
+            | Func::GetString
+            | Func::OtherType => readable,
+            Func::GetFMUstate
+            | Func::SetFMUstate
+            | Func::FreeFMUstate
+            | Func::SerializedFMUstateSize
+            | Func::SerializeFMUstate
+            | Func::DeSerializeFMUstate => readable,
+            Func::GetNumberOfContinuousStates
+            | Func::GetNumberOfEventIndicators
+            | Func::GetVariableDependencies => ALIVE,
+            Func::GetDirectionalDerivative | Func::GetAdjointDerivative => {
+                INIT | EVENT | CONT | STEP_COMPLETE | TERMINATED
+            }
+            Func::EnterConfigurationMode => INSTANTIATED | EVENT | STEP_COMPLETE,
+            Func::NewDiscreteStates | Func::EvaluateDiscreteStates => EVENT,
+            _ => 0,
+        };
+        let specific = if me {
+            match self {
+                Func::Terminate | Func::EnterEventMode => EVENT | CONT,
+                Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => {
+                    INSTANTIATED | INIT | EVENT | CONT
+                }
+                Func::EnterContinuousTimeMode => EVENT,
+                Func::CompletedIntegratorStep | Func::SetContinuousStates => CONT,
+                Func::SetTime => EVENT | CONT,
+                Func::GetDerivatives | Func::GetContinuousStates | Func::GetEventIndicators => {
+                    INIT | EVENT | CONT | TERMINATED
+                }
+                Func::GetNominalsOfContinuousStates => INSTANTIATED | EVENT | CONT | TERMINATED,
+                _ => 0,
+            }
+        } else {
+            match self {
+                Func::Terminate => EVENT | STEP_COMPLETE,
+                Func::EnterEventMode => STEP_COMPLETE,
+                Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => {
+                    INSTANTIATED | INIT | EVENT | STEP_COMPLETE
+                }
+                Func::EnterStepMode => EVENT,
+                Func::GetRealOutputDerivatives => STEP_COMPLETE | TERMINATED,
+                Func::DoStep => STEP_COMPLETE,
+                _ => 0,
+            }
+        };
+        common | specific
     }
 }
 
@@ -382,6 +645,9 @@ impl VrIndex {
 pub struct Instance<M: Model> {
     model: M,
     layer: LayerState,
+    iface: Interface,
+    /// FMI 3.0 Co-Simulation: the importer asked for Event Mode (`eventModeUsed`).
+    event_mode_used: bool,
     guid: String,
     /// Value reference → row of the table.
     index: VrIndex,
@@ -395,12 +661,19 @@ impl<M: Model> Instance<M> {
     /// category is enabled; otherwise only the status categories (warnings, discards, errors)
     /// are, and `logCalls` is off.
     pub fn new(log: LogSink, logging_on: bool) -> Self {
+        Self::for_interface(Interface::Fmi2Cs, log, logging_on)
+    }
+
+    /// A new instance of `iface` in state `Instantiated` (see [`Instance::new`]).
+    pub fn for_interface(iface: Interface, log: LogSink, logging_on: bool) -> Self {
         let index = VrIndex::new(M::variables());
         let mut enabled = [true; CATEGORIES.len()];
         enabled[Category::Calls as usize] = logging_on;
         Self {
             model: M::new(),
             layer: Self::fresh_layer(),
+            iface,
+            event_mode_used: false,
             guid: guid::<M>(),
             index,
             log,
@@ -417,6 +690,16 @@ impl<M: Model> Instance<M> {
             stop_time: None,
             last_step: Status::Ok,
         }
+    }
+
+    /// The interface this instance was created for.
+    pub fn interface(&self) -> Interface {
+        self.iface
+    }
+
+    /// FMI 3.0 Co-Simulation: use Event Mode after initialization (`eventModeUsed`).
+    pub fn set_event_mode_used(&mut self, used: bool) {
+        self.event_mode_used = used;
     }
 
     /// The current state.
@@ -463,14 +746,20 @@ impl<M: Model> Instance<M> {
         self.log(
             error.status,
             error.status.category(),
-            &format!("{}: {}", func.name(), error.message),
+            &format!("{}: {}", func.name_in(self.iface), error.message),
         );
     }
 
     /// Reject `func` unless the current state is in its mask.
     pub fn check_state(&self, func: Func) -> FmiResult {
-        if func.mask() & self.layer.state.bit() != 0 {
+        let mask = func.mask_in(self.iface);
+        if mask & self.layer.state.bit() != 0 {
             Ok(())
+        } else if mask == 0 {
+            Err(FmiError::error(format!(
+                "not available to an instance of {}",
+                self.iface.name()
+            )))
         } else {
             Err(FmiError::error(format!(
                 "illegal call sequence: called in state {:?}",
@@ -556,7 +845,11 @@ impl<M: Model> Instance<M> {
         }
         self.model = model;
         self.layer.time = self.layer.start_time;
-        self.layer.state = FmiState::StepComplete;
+        self.layer.state = if self.iface.is_me() || self.event_mode_used {
+            FmiState::EventMode
+        } else {
+            FmiState::StepComplete
+        };
         Ok(())
     }
 
@@ -611,9 +904,11 @@ impl<M: Model> Instance<M> {
         let state = self.layer.state;
         let allowed = match (v.causality, v.variability) {
             (_, Variability::Constant) => 0,
-            (Causality::Parameter, Variability::Tunable) => INSTANTIATED | INIT | STEP_COMPLETE,
+            (Causality::Parameter, Variability::Tunable) => {
+                INSTANTIATED | INIT | STEP_COMPLETE | EVENT
+            }
             (Causality::Parameter, _) => INSTANTIATED | INIT,
-            (Causality::Input, _) => INSTANTIATED | INIT | STEP_COMPLETE,
+            (Causality::Input, _) => INSTANTIATED | INIT | STEP_COMPLETE | EVENT | CONT,
             _ => 0,
         };
         if allowed == 0 {
@@ -625,8 +920,10 @@ impl<M: Model> Instance<M> {
             )));
         }
         if allowed & state.bit() == 0 {
-            let when = if allowed & STEP_COMPLETE != 0 {
-                "Instantiated, InitializationMode or StepComplete"
+            let when = if allowed & CONT != 0 {
+                "Instantiated, InitializationMode, StepComplete, EventMode or ContinuousTimeMode"
+            } else if allowed & STEP_COMPLETE != 0 {
+                "Instantiated, InitializationMode, StepComplete or EventMode"
             } else {
                 "Instantiated or InitializationMode"
             };
@@ -928,7 +1225,11 @@ impl<M: Model> Instance<M> {
                 // model could not complete (fmi2Discard) ends in StepFailed, as the standard says.
                 if e.status == Status::Discard {
                     self.layer.last_step = e.status;
-                    self.layer.state = FmiState::StepFailed;
+                    // FMI 3.0 has no StepFailed state: the instance stays in Step Mode at the
+                    // last communication point.
+                    if !self.iface.is_fmi3() {
+                        self.layer.state = FmiState::StepFailed;
+                    }
                 }
                 Err(e)
             }
@@ -990,6 +1291,225 @@ impl<M: Model> Instance<M> {
         Err(FmiError::discard(format!(
             "status kind {kind:?} is not available: steps are synchronous, nothing is pending"
         )))
+    }
+
+    // ---- Model Exchange -------------------------------------------------------------
+
+    fn check_state_count(what: &str, n: usize) -> FmiResult {
+        let expected = M::info().continuous_states.len();
+        if n != expected {
+            return Err(FmiError::error(format!(
+                "{what}: {n} values passed, the FMU has {expected} continuous states"
+            )));
+        }
+        Ok(())
+    }
+
+    /// `fmi2EnterEventMode` / `fmi3EnterEventMode`.
+    pub fn enter_event_mode(&mut self) -> FmiResult {
+        self.layer.state = FmiState::EventMode;
+        Ok(())
+    }
+
+    /// `fmi2NewDiscreteStates` / `fmi3UpdateDiscreteStates`: the model has no discrete states
+    /// and no time events, so nothing changes and no further event iteration is needed.
+    pub fn new_discrete_states(&mut self) -> FmiResult {
+        Ok(())
+    }
+
+    /// `fmi2EnterContinuousTimeMode` / `fmi3EnterContinuousTimeMode`.
+    pub fn enter_continuous_time_mode(&mut self) -> FmiResult {
+        self.layer.state = FmiState::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// `fmi3EnterStepMode`: from Event Mode (FMI 3.0 Co-Simulation with `eventModeUsed`).
+    pub fn enter_step_mode(&mut self) -> FmiResult {
+        self.layer.state = FmiState::StepComplete;
+        Ok(())
+    }
+
+    /// `fmi2SetTime` / `fmi3SetTime`: any finite time (an integrator may step back after
+    /// rejecting a step).
+    pub fn set_time(&mut self, t: f64) -> FmiResult {
+        if !t.is_finite() {
+            return Err(FmiError::error(format!("time = {t} s is not finite")));
+        }
+        self.model.set_time(t)?;
+        self.layer.time = t;
+        Ok(())
+    }
+
+    /// `fmi2SetContinuousStates`: every value finite, as many as the FMU has states.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult {
+        Self::check_state_count("continuous states", x.len())?;
+        let states = M::info().continuous_states;
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            let name = self.lookup(states[k].state).map_or("?", |v| v.name);
+            return Err(FmiError::error(format!(
+                "state {name} = {} is not finite",
+                x[k]
+            )));
+        }
+        self.model.set_continuous_states(x)?;
+        Ok(())
+    }
+
+    /// `fmi2GetContinuousStates`.
+    pub fn get_continuous_states(&self, x: &mut [f64]) -> FmiResult {
+        Self::check_state_count("continuous states", x.len())?;
+        self.model.get_continuous_states(x)?;
+        Ok(())
+    }
+
+    /// `fmi2GetDerivatives`: dx/dt at the present states, inputs and time.
+    pub fn get_derivatives(&self, dx: &mut [f64]) -> FmiResult {
+        Self::check_state_count("state derivatives", dx.len())?;
+        self.model.get_derivatives(dx)?;
+        Ok(())
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates`.
+    pub fn get_nominals(&self, out: &mut [f64]) -> FmiResult {
+        Self::check_state_count("nominals", out.len())?;
+        for (o, s) in out.iter_mut().zip(M::info().continuous_states) {
+            *o = s.nominal;
+        }
+        Ok(())
+    }
+
+    /// `fmi2GetEventIndicators`: the FMU has none, so only an empty array is accepted.
+    pub fn get_event_indicators(&self, n: usize) -> FmiResult {
+        if n != 0 {
+            return Err(FmiError::error(format!(
+                "{n} event indicators asked for, the FMU has none (numberOfEventIndicators = 0)"
+            )));
+        }
+        Ok(())
+    }
+
+    // ---- Partial derivatives ----------------------------------------------------------
+
+    /// Whether `v` may be an unknown of a directional derivative on this interface: an
+    /// output, or (Model Exchange) a state derivative.
+    fn check_unknown(&self, vr: u32) -> FmiResult<&'static Variable> {
+        let v = self.lookup_typed(vr, VarType::Real)?;
+        let is_derivative = M::info()
+            .continuous_states
+            .iter()
+            .any(|s| s.derivative == vr);
+        if v.causality == Causality::Output || (self.iface.is_me() && is_derivative) {
+            return Ok(v);
+        }
+        Err(FmiError::error(format!(
+            "{} cannot be an unknown of a partial derivative on {}: only outputs{}",
+            v.name,
+            self.iface.name(),
+            if self.iface.is_me() {
+                " and state derivatives"
+            } else {
+                ""
+            }
+        )))
+    }
+
+    /// Whether `v` may be a known: an input, or (Model Exchange) a continuous state.
+    fn check_known(&self, vr: u32) -> FmiResult<&'static Variable> {
+        let v = self.lookup_typed(vr, VarType::Real)?;
+        let is_state = M::info().continuous_states.iter().any(|s| s.state == vr);
+        if v.causality == Causality::Input || (self.iface.is_me() && is_state) {
+            return Ok(v);
+        }
+        Err(FmiError::error(format!(
+            "{} cannot be a known of a partial derivative on {}: only inputs{}",
+            v.name,
+            self.iface.name(),
+            if self.iface.is_me() {
+                " and continuous states"
+            } else {
+                ""
+            }
+        )))
+    }
+
+    /// The partial derivatives J[i][j] = ∂unknowns[i]/∂knowns[j], every pair checked first.
+    fn jacobian(&self, unknowns: &[u32], knowns: &[u32]) -> FmiResult<Vec<f64>> {
+        if !M::info().provides_directional_derivative {
+            return Err(FmiError::error(
+                "the FMU does not provide partial derivatives (providesDirectionalDerivative=false)",
+            ));
+        }
+        for &u in unknowns {
+            self.check_unknown(u)?;
+        }
+        for &k in knowns {
+            self.check_known(k)?;
+        }
+        let mut jac = Vec::with_capacity(unknowns.len() * knowns.len());
+        for &u in unknowns {
+            for &k in knowns {
+                let v = self.lookup(u)?;
+                jac.push(
+                    self.model
+                        .partial_derivative(u, k)
+                        .map_err(|e| with_name(v, e))?,
+                );
+            }
+        }
+        Ok(jac)
+    }
+
+    /// `fmi2GetDirectionalDerivative` / `fmi3GetDirectionalDerivative`:
+    /// `sensitivity[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]`, exact for a linear model.
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> FmiResult {
+        Self::check_pairs(knowns, seed)?;
+        Self::check_pairs(unknowns, sensitivity)?;
+        Self::check_seed(seed)?;
+        let jac = self.jacobian(unknowns, knowns)?;
+        for (i, out) in sensitivity.iter_mut().enumerate() {
+            let row = &jac[i * knowns.len()..(i + 1) * knowns.len()];
+            *out = row.iter().zip(seed).map(|(j, s)| j * s).sum();
+        }
+        Ok(())
+    }
+
+    /// `fmi3GetAdjointDerivative`: `sensitivity[j] = Σ_i seed[i] · ∂unknowns[i]/∂knowns[j]`,
+    /// the transposed product.
+    pub fn adjoint_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> FmiResult {
+        Self::check_pairs(unknowns, seed)?;
+        Self::check_pairs(knowns, sensitivity)?;
+        Self::check_seed(seed)?;
+        let jac = self.jacobian(unknowns, knowns)?;
+        for (j, out) in sensitivity.iter_mut().enumerate() {
+            *out = seed
+                .iter()
+                .enumerate()
+                .map(|(i, s)| s * jac[i * knowns.len() + j])
+                .sum();
+        }
+        Ok(())
+    }
+
+    fn check_seed(seed: &[f64]) -> FmiResult {
+        match seed.iter().position(|s| !s.is_finite()) {
+            Some(i) => Err(FmiError::error(format!(
+                "seed[{i}] = {} is not finite",
+                seed[i]
+            ))),
+            None => Ok(()),
+        }
     }
 
     // ---- FMU states -----------------------------------------------------------------
@@ -1057,7 +1577,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DeSerializeFMUstate`: parse bytes made by [`Instance::serialize_snapshot`].
     pub fn deserialize_snapshot(&self, bytes: &[u8]) -> FmiResult<Snapshot<M>> {
-        deserialize_snapshot(&self.guid, bytes).map_err(FmiError::error)
+        deserialize_snapshot(self.iface, &self.guid, bytes).map_err(FmiError::error)
     }
 }
 
@@ -1158,8 +1678,12 @@ pub fn serialize_snapshot<M: Model>(guid: &str, s: &Snapshot<M>) -> Vec<u8> {
 }
 
 /// Parse bytes made by [`serialize_snapshot`]; every inconsistency is an error message.
-pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, String> {
-    parse_snapshot(guid, bytes).map_err(|e| {
+pub fn deserialize_snapshot<M: Model>(
+    iface: Interface,
+    guid: &str,
+    bytes: &[u8],
+) -> Result<Snapshot<M>, String> {
+    parse_snapshot(iface, guid, bytes).map_err(|e| {
         if e.starts_with("serialized FMU state") || e.starts_with("not a serialized") {
             e
         } else {
@@ -1168,7 +1692,11 @@ pub fn deserialize_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapsh
     })
 }
 
-fn parse_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, String> {
+fn parse_snapshot<M: Model>(
+    iface: Interface,
+    guid: &str,
+    bytes: &[u8],
+) -> Result<Snapshot<M>, String> {
     let mut r = Reader::new(bytes);
     let magic = r.array::<8>("magic")?;
     if magic != STATE_MAGIC {
@@ -1214,7 +1742,7 @@ fn parse_snapshot<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, Str
     }
     let code = r.u8("state")?;
     let state = FmiState::from_code(code)
-        .filter(|s| s.bit() & SNAPSHOT_STATES != 0)
+        .filter(|s| s.bit() & reachable(iface) != 0)
         .ok_or_else(|| format!("serialized FMU state has an invalid state code {code}"))?;
     let time = r.f64("time")?;
     let start_time = r.f64("start time")?;

@@ -26,22 +26,22 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
 
-pub mod abi;
+pub mod boundary;
 pub mod bytes;
 pub mod check;
 pub mod docs;
-mod export;
+pub mod fmi2;
+pub mod fmi3;
 pub mod guid;
 pub mod instance;
 pub mod logging;
 mod macros;
 pub mod model;
+pub mod structure;
 pub mod table;
-pub mod xml;
 
 pub use check::check_table;
 pub use docs::documentation_html;
-pub use export::{EXPORTED_FUNCTIONS, VERSION_SCRIPT};
+pub use fmi2::{model_description_xml, EXPORTED_FUNCTIONS, VERSION_SCRIPT};
 pub use guid::guid;
 pub use model::{Model, ModelError, ModelResult, Severity};
-pub use xml::model_description_xml;

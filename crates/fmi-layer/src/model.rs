@@ -139,10 +139,54 @@ pub trait Model: Clone + Send + 'static {
         )))
     }
 
+    // ---- Model Exchange: the continuous states of `ModelInfo::continuous_states` ----------
+
+    /// The continuous states x, in the order of [`ModelInfo::continuous_states`]
+    /// (`x.len()` equals its length). The default serves a model without states.
+    fn get_continuous_states(&self, x: &mut [f64]) -> ModelResult<()> {
+        no_states(x.len())
+    }
+
+    /// Set the continuous states (finite values, `x.len()` as above) while the importer
+    /// integrates them; outputs and derivatives then follow from them.
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult<()> {
+        no_states(x.len())
+    }
+
+    /// The state derivatives dx/dt at the present states, inputs and time.
+    fn get_derivatives(&self, dx: &mut [f64]) -> ModelResult<()> {
+        no_states(dx.len())
+    }
+
+    /// Model Exchange: the importer sets the independent variable time (s, finite).
+    fn set_time(&mut self, t: f64) -> ModelResult<()> {
+        let _ = t;
+        Ok(())
+    }
+
+    /// ∂unknown/∂known at the present point, for `ModelInfo::provides_directional_derivative`:
+    /// `unknown` an output or a state derivative, `known` an input or a continuous state (value
+    /// references of the table; the layer has checked their roles).
+    fn partial_derivative(&self, unknown: u32, known: u32) -> ModelResult<f64> {
+        Err(ModelError::error(format!(
+            "partial derivatives are not provided (unknown {unknown}, known {known})"
+        )))
+    }
+
     /// The complete instance state (parameters, inputs, dynamic state) as bytes, so that
     /// [`Model::deserialize`] restores it bit for bit. The layer adds a header and checksum.
     fn serialize(&self) -> Vec<u8>;
 
     /// Rebuild an instance from [`Model::serialize`] output; `Err` on any malformed input.
     fn deserialize(bytes: &[u8]) -> ModelResult<Self>;
+}
+
+fn no_states(n: usize) -> ModelResult<()> {
+    if n == 0 {
+        Ok(())
+    } else {
+        Err(ModelError::error(format!(
+            "the model has no continuous states, {n} were passed"
+        )))
+    }
 }

@@ -231,4 +231,25 @@ pub struct ModelInfo {
     /// Extra HTML (equations, a sketch of the model) placed in `documentation/index.html`
     /// after the generated variable table.
     pub documentation_html: &'static str,
+    /// Model Exchange: the continuous states, each a Real variable of the table with its
+    /// derivative variable; empty for a model without states (it still exports Model Exchange).
+    pub continuous_states: &'static [ContinuousState],
+    /// Whether [`crate::Model::partial_derivative`] is implemented: `providesDirectionalDerivative`
+    /// (FMI 2.0) / `providesDirectionalDerivatives` and `providesAdjointDerivatives` (FMI 3.0).
+    pub provides_directional_derivative: bool,
+    /// Whether outputs and state derivatives are linear in inputs and states with coefficients
+    /// fixed after initialization (`dependenciesKind="fixed"`); otherwise `"dependent"`.
+    pub linear: bool,
+}
+
+/// A continuous state of a Model Exchange FMU: the variables that hold x_i and dx_i/dt.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuousState {
+    /// Value reference of the state variable.
+    pub state: u32,
+    /// Value reference of its derivative variable.
+    pub derivative: u32,
+    /// Nominal magnitude, for the importer's error control (`nominal` attribute and
+    /// `fmi2GetNominalsOfContinuousStates`).
+    pub nominal: f64,
 }

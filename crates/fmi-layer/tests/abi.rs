@@ -5,7 +5,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-use fmi_layer::abi::{self, sys};
+use fmi_layer::fmi2::abi::{self, sys};
 use fmi_layer::{check_table, guid, model_description_xml, Model};
 use toy_model::{vr, Oscillator};
 
@@ -398,9 +398,10 @@ fn guid_and_type_mismatch() {
             && m.contains(&guid::<M>()),
         "{m}"
     );
-    let (c, log, _cb) = instantiate_with(&guid::<M>(), sys::fmi2Type_fmi2ModelExchange, false);
+    // fmi2Type has two values: 0 = fmi2ModelExchange, 1 = fmi2CoSimulation.
+    let (c, log, _cb) = instantiate_with(&guid::<M>(), 7, false);
     assert!(c.is_null());
-    assert!(log.last().contains("Co-Simulation only"));
+    assert!(log.last().contains("fmuType = 7"), "{}", log.last());
 }
 
 #[test]
@@ -612,7 +613,9 @@ fn corrupted_and_truncated_states_are_rejected() {
 #[test]
 fn exported_symbols_are_the_fmi_functions() {
     let names: Vec<&str> = fmi_layer::EXPORTED_FUNCTIONS.to_vec();
-    assert_eq!(names.len(), 34);
+    // FMI 2.0: the common functions and those of Co-Simulation (34) and Model Exchange (10).
+    assert_eq!(names.len(), 44);
+    assert!(names.contains(&"fmi2GetDerivatives") && names.contains(&"fmi2DoStep"));
     assert!(fmi_layer::VERSION_SCRIPT.contains("fmi2*"));
     assert_eq!(unsafe { CStr::from_ptr(abi::get_version()) }, c"2.0");
     assert_eq!(

@@ -229,6 +229,9 @@ static INFO: ModelInfo = ModelInfo {
     max_output_derivative_order: 1,
     documentation_html:
         "<h2>Equations</h2><p>m x'' + k x = F; exact steps with the force held or ramped.</p>",
+    continuous_states: &[],
+    provides_directional_derivative: false,
+    linear: true,
 };
 
 /// The oscillator's parameters, input and state.

@@ -29,6 +29,9 @@ pub static INFO: ModelInfo = ModelInfo {
     can_interpolate_inputs: false,
     max_output_derivative_order: 0,
     documentation_html: include_str!("documentation.html"),
+    continuous_states: &[],
+    provides_directional_derivative: false,
+    linear: false,
 };
 
 /// Version of the serialized state layout of [`RotorFmu`].

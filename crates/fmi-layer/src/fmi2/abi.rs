@@ -10,8 +10,7 @@
 //!
 //! This module is the only place with `unsafe` code.
 
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ffi::{c_char, c_void, CString};
 
 pub use fmi_sys::fmi2 as sys;
 use sys::{
@@ -19,8 +18,11 @@ use sys::{
     fmi2Integer, fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
 };
 
+use crate::boundary::{self, c_str, guard, out_ref, slice, slice_mut, Environment};
 use crate::guid::guid;
-use crate::instance::{FmiError, FmiResult, Func, Instance, LogSink, Snapshot, Status, StatusKind};
+use crate::instance::{
+    FmiError, FmiResult, Func, Instance, Interface, LogSink, Snapshot, Status, StatusKind,
+};
 use crate::logging::{escape, Category};
 use crate::Model;
 
@@ -35,152 +37,18 @@ pub fn c_status(s: Status) -> fmi2Status {
     }
 }
 
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic payload".to_string()
-    }
-}
-
-/// Run `f`, turning a panic into `Err(message)`.
-pub fn guard<R>(f: impl FnOnce() -> R) -> Result<R, String> {
-    catch_unwind(AssertUnwindSafe(f)).map_err(|p| panic_message(&*p))
-}
-
-/// The instance behind a component pointer, `None` for NULL.
+/// The boundary of every function that acts on an instance ([`boundary::with_instance`]),
+/// returning the `fmi2Status`.
 ///
 /// # Safety
-/// `c` is NULL or a pointer returned by [`instantiate::<M>`] and not yet freed, and no other
-/// call on the same instance runs concurrently (the standard forbids it).
-unsafe fn instance_mut<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    // SAFETY: by the contract above, a non-NULL `c` is the `Box<Instance<M>>` leaked by
-    // `instantiate`, alive and not aliased for the duration of this call.
-    unsafe { c.cast::<Instance<M>>().as_mut() }
-}
-
-/// The boundary of every function that acts on an instance: NULL component → `fmi2Error`
-/// (there is no logger to tell); state mask; `body`; any error is logged once with the
-/// function's name; a panic puts the instance in state `Error`.
-///
-/// # Safety
-/// As for [`instance_mut`].
+/// As for [`boundary::with_instance`].
 pub unsafe fn with_instance<M: Model>(
     c: fmi2Component,
     func: Func,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract of this function.
-    let Some(inst) = (unsafe { instance_mut::<M>(c) }) else {
-        return sys::fmi2Status_fmi2Error;
-    };
-    let result = guard(|| {
-        inst.log_call(|| format!("{} called in state {:?}", func.name(), inst.state()));
-        inst.check_state(func)?;
-        body(inst)
-    });
-    let result = match result {
-        Ok(r) => r,
-        Err(panic) => {
-            inst.poison();
-            Err(FmiError::error(format!(
-                "internal error (panic): {panic}; the instance is now in state Error"
-            )))
-        }
-    };
-    match result {
-        Ok(()) => sys::fmi2Status_fmi2OK,
-        Err(e) => {
-            // A logger that panics cannot unwind out of here; the status is returned anyway.
-            let _ = guard(|| inst.log_error(func, &e));
-            c_status(e.status)
-        }
-    }
-}
-
-/// A read-only slice from a C array of `n` elements; NULL is accepted only when `n == 0`.
-///
-/// # Safety
-/// A non-NULL `p` points to `n` initialized elements valid for the returned lifetime.
-pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    check_array(p, n, what)?;
-    // SAFETY: non-NULL, aligned, size fits isize (checked above); the caller guarantees `n`
-    // initialized elements.
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-/// A writable slice from a C array of `n` elements; NULL is accepted only when `n == 0`.
-///
-/// # Safety
-/// A non-NULL `p` points to `n` writable elements, not aliased elsewhere during the call.
-pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    check_array(p, n, what)?;
-    // SAFETY: non-NULL, aligned, size fits isize (checked above); the caller guarantees `n`
-    // writable, unaliased elements (FMI output arrays are initialized memory of the importer).
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult {
-    if p.is_null() {
-        return Err(FmiError::error(format!(
-            "{what} is NULL but its length is {n}"
-        )));
-    }
-    if (p as usize) % std::mem::align_of::<T>() != 0 {
-        return Err(FmiError::error(format!("{what} = {p:p} is not aligned")));
-    }
-    if n.checked_mul(std::mem::size_of::<T>())
-        .is_none_or(|b| b > isize::MAX as usize)
-    {
-        return Err(FmiError::error(format!("{what}: length {n} is too large")));
-    }
-    Ok(())
-}
-
-/// A reference to a single output value; NULL is an error.
-///
-/// # Safety
-/// A non-NULL `p` points to a writable, aligned `T`.
-pub unsafe fn out_ref<'a, T>(p: *mut T, what: &str) -> FmiResult<&'a mut T> {
-    check_array(p, 1, what)?;
-    // SAFETY: non-NULL and aligned (checked); the caller guarantees it is writable.
-    Ok(unsafe { &mut *p })
-}
-
-/// A UTF-8 string from a NUL-terminated C string; NULL or invalid UTF-8 is an error.
-///
-/// # Safety
-/// A non-NULL `p` points to a NUL-terminated string valid for the returned lifetime.
-pub unsafe fn c_str<'a>(p: *const c_char, what: &str) -> FmiResult<&'a str> {
-    if p.is_null() {
-        return Err(FmiError::error(format!("{what} is NULL")));
-    }
-    // SAFETY: non-NULL; the caller guarantees NUL termination and lifetime.
-    let s = unsafe { CStr::from_ptr(p) };
-    s.to_str()
-        .map_err(|_| FmiError::error(format!("{what} is not valid UTF-8")))
-}
-
-/// The importer's `componentEnvironment`, only ever passed back to the importer's logger.
-#[derive(Clone, Copy)]
-struct Environment(*mut c_void);
-
-// SAFETY: the pointer is never dereferenced here, only handed back to the importer's logger,
-// which the standard lets the importer call from whichever thread it calls the FMU on.
-unsafe impl Send for Environment {}
-
-impl Environment {
-    fn get(self) -> *mut c_void {
-        self.0
-    }
+    // SAFETY: forwarded contract.
+    c_status(unsafe { boundary::with_instance(c, func, body) })
 }
 
 /// A [`LogSink`] that calls the importer's logger with its `componentEnvironment`, the instance
@@ -255,12 +123,17 @@ pub unsafe fn instantiate<M: Model>(
     if let Err(e) = &name {
         return fail(&e.message);
     }
-    if fmu_type != sys::fmi2Type_fmi2CoSimulation {
-        return fail(&format!(
-            "fmuType = {fmu_type} is not supported: this FMU implements Co-Simulation only (fmi2CoSimulation = {})",
-            sys::fmi2Type_fmi2CoSimulation
-        ));
-    }
+    let iface = match fmu_type {
+        sys::fmi2Type_fmi2CoSimulation => Interface::Fmi2Cs,
+        sys::fmi2Type_fmi2ModelExchange => Interface::Fmi2Me,
+        other => {
+            return fail(&format!(
+                "fmuType = {other} is neither fmi2ModelExchange ({}) nor fmi2CoSimulation ({})",
+                sys::fmi2Type_fmi2ModelExchange,
+                sys::fmi2Type_fmi2CoSimulation
+            ))
+        }
+    };
     // SAFETY: NULL or NUL-terminated (contract).
     let their_guid = match unsafe { c_str(fmu_guid, "fmuGUID") } {
         Ok(g) => g,
@@ -273,7 +146,7 @@ pub unsafe fn instantiate<M: Model>(
                 "GUID mismatch: the importer passed {their_guid}, this binary has {ours} (modelDescription.xml and binary do not belong together)"
             ));
         }
-        let inst = Instance::<M>::new(sink(), logging_on != 0);
+        let inst = Instance::<M>::for_interface(iface, sink(), logging_on != 0);
         inst.log_call(|| "fmi2Instantiate: instance created".to_string());
         Ok(Box::new(inst))
     });
@@ -632,25 +505,160 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     }
 }
 
-/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative = false`).
+/// `fmi2GetDirectionalDerivative`: exact partial derivatives where the model provides them
+/// (`providesDirectionalDerivative`), of outputs (and, in Model Exchange, state derivatives)
+/// with respect to inputs (and, in Model Exchange, states).
 ///
 /// # Safety
-/// As for [`with_instance`].
+/// As for [`with_instance`]; `unknown`/`dv_unknown` point to `n_unknown` and `known`/`dv_known`
+/// to `n_known` elements when those are > 0.
 pub unsafe fn get_directional_derivative<M: Model>(
     c: fmi2Component,
-    _unknown: *const fmi2ValueReference,
-    _n_unknown: usize,
-    _known: *const fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
+    unknown: *const fmi2ValueReference,
+    n_unknown: usize,
+    known: *const fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: contract of this function.
     unsafe {
-        with_instance::<M>(c, Func::GetDirectionalDerivative, |_| {
-            Err(FmiError::error(
-                "directional derivatives are not provided (providesDirectionalDerivative=false)",
-            ))
+        with_instance::<M>(c, Func::GetDirectionalDerivative, |inst| {
+            let unknowns = slice(unknown, n_unknown, "vUnknown_ref")?;
+            let knowns = slice(known, n_known, "vKnown_ref")?;
+            let seed = slice(dv_known, n_known, "dvKnown")?;
+            let out = slice_mut(dv_unknown, n_unknown, "dvUnknown")?;
+            inst.directional_derivative(unknowns, knowns, seed, out)
+        })
+    }
+}
+
+// ---- Model Exchange ------------------------------------------------------------------
+
+simple!(
+    /// `fmi2EnterEventMode`.
+    enter_event_mode, EnterEventMode, enter_event_mode
+);
+simple!(
+    /// `fmi2EnterContinuousTimeMode`.
+    enter_continuous_time_mode, EnterContinuousTimeMode, enter_continuous_time_mode
+);
+
+/// `fmi2NewDiscreteStates`: no discrete states, no time events; every flag of `eventInfo` is
+/// false.
+///
+/// # Safety
+/// As for [`with_instance`]; `event_info` points to a writable `fmi2EventInfo`.
+pub unsafe fn new_discrete_states<M: Model>(
+    c: fmi2Component,
+    event_info: *mut sys::fmi2EventInfo,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::NewDiscreteStates, |inst| {
+            let info = out_ref(event_info, "fmi2eventInfo")?;
+            inst.new_discrete_states()?;
+            info.newDiscreteStatesNeeded = 0;
+            info.terminateSimulation = 0;
+            info.nominalsOfContinuousStatesChanged = 0;
+            info.valuesOfContinuousStatesChanged = 0;
+            info.nextEventTimeDefined = 0;
+            info.nextEventTime = 0.0;
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2CompletedIntegratorStep`: never asks for an event or for the simulation to end.
+///
+/// # Safety
+/// As for [`with_instance`]; both output pointers are writable.
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: fmi2Component,
+    _no_set_prior: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::CompletedIntegratorStep, |_| {
+            let enter = out_ref(enter_event_mode, "enterEventMode")?;
+            let terminate = out_ref(terminate_simulation, "terminateSimulation")?;
+            *enter = 0;
+            *terminate = 0;
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2SetTime`.
+///
+/// # Safety
+/// As for [`with_instance`].
+pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe { with_instance::<M>(c, Func::SetTime, |inst| inst.set_time(time)) }
+}
+
+/// `fmi2SetContinuousStates`.
+///
+/// # Safety
+/// As for [`with_instance`]; `x` points to `nx` elements when `nx > 0`.
+pub unsafe fn set_continuous_states<M: Model>(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SetContinuousStates, |inst| {
+            inst.set_continuous_states(slice(x, nx, "x")?)
+        })
+    }
+}
+
+/// A function `fn(c, array, n)` filling an array of Reals from one instance method.
+macro_rules! real_array {
+    ($(#[$doc:meta])* $name:ident, $func:ident, $method:ident, $what:literal) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As for [`with_instance`]; the array has `n` writable elements when `n > 0`.
+        pub unsafe fn $name<M: Model>(c: fmi2Component, values: *mut fmi2Real, n: usize) -> fmi2Status {
+            // SAFETY: contract of this function.
+            unsafe {
+                with_instance::<M>(c, Func::$func, |inst| inst.$method(slice_mut(values, n, $what)?))
+            }
+        }
+    };
+}
+
+real_array!(
+    /// `fmi2GetDerivatives`: dx/dt = f(x, u, t), exact.
+    get_derivatives, GetDerivatives, get_derivatives, "derivatives"
+);
+real_array!(
+    /// `fmi2GetContinuousStates`.
+    get_continuous_states, GetContinuousStates, get_continuous_states, "x"
+);
+real_array!(
+    /// `fmi2GetNominalsOfContinuousStates`.
+    get_nominals_of_continuous_states, GetNominalsOfContinuousStates, get_nominals, "x_nominal"
+);
+
+/// `fmi2GetEventIndicators`: the FMU has no event indicators (`ni` must be 0).
+///
+/// # Safety
+/// As for [`with_instance`].
+pub unsafe fn get_event_indicators<M: Model>(
+    c: fmi2Component,
+    _indicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::GetEventIndicators, |inst| {
+            inst.get_event_indicators(ni)
         })
     }
 }

@@ -3,10 +3,10 @@
 
 use serde::Serialize;
 
-use crate::check::effective_initial;
 use crate::guid::guid;
 use crate::instance::{causality_name, variability_name};
 use crate::logging::CATEGORIES;
+use crate::structure;
 use crate::table::{Causality, Initial, Kind, Variable};
 use crate::Model;
 
@@ -44,6 +44,8 @@ struct FmiModelDescription {
     variable_naming_convention: &'static str,
     #[serde(rename = "@numberOfEventIndicators")]
     number_of_event_indicators: u32,
+    #[serde(rename = "ModelExchange")]
+    model_exchange: ModelExchange,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
@@ -56,6 +58,26 @@ struct FmiModelDescription {
     model_variables: ModelVariables,
     #[serde(rename = "ModelStructure")]
     model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
 }
 
 #[derive(Serialize)]
@@ -172,6 +194,10 @@ struct ScalarVariable {
 struct RealType {
     #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
     unit: Option<&'static str>,
+    #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+    derivative: Option<usize>,
+    #[serde(rename = "@nominal", skip_serializing_if = "Option::is_none")]
+    nominal: Option<String>,
     #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
     min: Option<String>,
     #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
@@ -200,6 +226,8 @@ struct BooleanType {
 struct ModelStructure {
     #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
     outputs: Option<Unknowns>,
+    #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
+    derivatives: Option<Unknowns>,
     #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
     initial_unknowns: Option<Unknowns>,
 }
@@ -220,7 +248,7 @@ struct Unknown {
     dependencies_kind: Option<String>,
 }
 
-fn scalar_variable(v: &Variable) -> ScalarVariable {
+fn scalar_variable<M: Model>(v: &Variable) -> ScalarVariable {
     let mut sv = ScalarVariable {
         name: v.name,
         value_reference: v.value_reference,
@@ -243,8 +271,16 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
             min,
             max,
         } => {
+            let derivative = structure::derivative_of::<M>(v.value_reference).and_then(|s| {
+                M::variables()
+                    .iter()
+                    .position(|w| w.value_reference == s)
+                    .map(|i| i + 1)
+            });
             sv.real = Some(RealType {
                 unit,
+                derivative,
+                nominal: structure::nominal_of::<M>(v.value_reference).map(real),
                 min: min.map(real),
                 max: max.map(real),
                 start: start.map(real),
@@ -258,51 +294,45 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
 
 /// The `<Unknown>` entries of `<Outputs>`: every output in table order, with the 1-based
 /// indices of the inputs it depends on directly (`dependencies=""` when none).
-fn outputs(vars: &[Variable]) -> Vec<Unknown> {
+/// `<Unknown>` elements of the FMI 2.0 ModelStructure: value references become 1-based indices
+/// into ModelVariables.
+fn unknowns<M: Model>(list: Vec<structure::Unknown>) -> Vec<Unknown> {
     let index_of = |vr: u32| {
-        vars.iter()
+        M::variables()
+            .iter()
             .position(|w| w.value_reference == vr)
             .map(|i| i + 1)
     };
-    vars.iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, v)| {
-            let mut deps: Vec<usize> = v.depends_on.iter().filter_map(|&d| index_of(d)).collect();
-            deps.sort_unstable();
+    list.into_iter()
+        .filter_map(|u| {
+            let deps: Vec<usize> = u.dependencies.iter().filter_map(|&d| index_of(d)).collect();
             let dependencies = deps
                 .iter()
                 .map(|d| d.to_string())
                 .collect::<Vec<_>>()
                 .join(" ");
-            let kinds = vec!["fixed"; deps.len()].join(" ");
-            Unknown {
-                index: i + 1,
+            let kinds = vec![u.kind; deps.len()].join(" ");
+            Some(Unknown {
+                index: index_of(u.vr)?,
                 dependencies: Some(dependencies),
                 dependencies_kind: (!deps.is_empty()).then_some(kinds),
-            }
+            })
         })
         .collect()
 }
 
-/// The `<Unknown>` entries of `<InitialUnknowns>`: outputs with initial approx or calculated
-/// and calculated parameters, in ascending index order, without `dependencies` (which the
-/// standard reads as "depends on all knowns").
-fn initial_unknowns(vars: &[Variable]) -> Vec<Unknown> {
-    vars.iter()
-        .enumerate()
-        .filter(|(_, v)| match v.causality {
-            Causality::Output => matches!(
-                effective_initial(v),
-                Some(Initial::Approx | Initial::Calculated)
-            ),
-            Causality::CalculatedParameter => true,
-            _ => false,
-        })
-        .map(|(i, _)| Unknown {
-            index: i + 1,
-            dependencies: None,
-            dependencies_kind: None,
+fn initial_unknowns<M: Model>() -> Vec<Unknown> {
+    structure::initial_unknowns::<M>()
+        .into_iter()
+        .filter_map(|vr| {
+            let i = M::variables()
+                .iter()
+                .position(|w| w.value_reference == vr)?;
+            Some(Unknown {
+                index: i + 1,
+                dependencies: None,
+                dependencies_kind: None,
+            })
         })
         .collect()
 }
@@ -327,8 +357,9 @@ fn description<M: Model>() -> FmiModelDescription {
             },
         })
         .collect();
-    let outs = outputs(vars);
-    let inits = initial_unknowns(vars);
+    let outs = unknowns::<M>(structure::outputs::<M>());
+    let ders = unknowns::<M>(structure::derivatives::<M>());
+    let inits = initial_unknowns::<M>();
     FmiModelDescription {
         fmi_version: "2.0",
         model_name: info.model_name,
@@ -339,6 +370,16 @@ fn description<M: Model>() -> FmiModelDescription {
         generation_tool: "fmi-layer",
         variable_naming_convention: "structured",
         number_of_event_indicators: 0,
+        model_exchange: ModelExchange {
+            model_identifier: info.model_identifier,
+            needs_execution_tool: false,
+            completed_integrator_step_not_needed: true,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: info.provides_directional_derivative,
+        },
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,
@@ -350,7 +391,7 @@ fn description<M: Model>() -> FmiModelDescription {
             can_not_use_memory_management_functions: true,
             can_get_and_set_fmu_state: true,
             can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            provides_directional_derivative: info.provides_directional_derivative,
         },
         unit_definitions: (!units.is_empty()).then_some(UnitDefinitions { units }),
         log_categories: LogCategories {
@@ -365,10 +406,11 @@ fn description<M: Model>() -> FmiModelDescription {
             step_size: real(info.default_experiment.step_size),
         },
         model_variables: ModelVariables {
-            variables: vars.iter().map(scalar_variable).collect(),
+            variables: vars.iter().map(scalar_variable::<M>).collect(),
         },
         model_structure: ModelStructure {
             outputs: (!outs.is_empty()).then_some(Unknowns { unknowns: outs }),
+            derivatives: (!ders.is_empty()).then_some(Unknowns { unknowns: ders }),
             initial_unknowns: (!inits.is_empty()).then_some(Unknowns { unknowns: inits }),
         },
     }

@@ -1,0 +1,10 @@
+//! The FMI 2.0 front: the C ABI of FMI 2.0 (Co-Simulation and Model Exchange in one binary),
+//! its export macro and its `modelDescription.xml`. Everything here is FMI-2-specific types,
+//! names and schema; the behaviour lives in the version-independent core ([`crate::instance`]).
+
+pub mod abi;
+mod export;
+pub mod xml;
+
+pub use export::{EXPORTED_FUNCTIONS, VERSION_SCRIPT};
+pub use xml::model_description_xml;
