@@ -27,4 +27,9 @@ pub use model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunSh
 pub use model::system::{Output, Outputs};
 pub mod fmi2;
 
+// One binary per FMI version, from the same model: the default build exports the FMI 2.0
+// functions, `--features fmi3` the FMI 3.0 ones (the packager builds both).
+#[cfg(not(feature = "fmi3"))]
 fmi_layer::export_fmi2!(crate::fmi2::GearboxFmu);
+#[cfg(feature = "fmi3")]
+fmi_layer::export_fmi3!(crate::fmi2::GearboxFmu);

@@ -17,9 +17,7 @@ use std::process::{Command, ExitCode};
 
 mod system;
 
-use fmi_layer::{
-    check_table, documentation_html, guid, model_description_xml, Model, EXPORTED_FUNCTIONS,
-};
+use fmi_layer::{check_table, documentation_html, guid, model_description_xml, Model};
 
 /// One FMU to package.
 struct Fmu {
@@ -35,9 +33,57 @@ struct Fmu {
     guid: fn() -> String,
     /// Table consistency check.
     check: fn() -> std::result::Result<(), Vec<String>>,
+    /// The FMI 3.0 `modelDescription.xml`.
+    xml3: fn() -> String,
+    /// The FMI 3.0 `documentation/index.html`.
+    docs3: fn() -> String,
     /// The committed copy of `modelDescription.xml`, relative to the workspace root.
     committed_xml: Option<&'static str>,
 }
+
+/// What differs between the FMI versions an FMU is packaged for: everything else (the model,
+/// its table, the checks) is the same.
+struct Version {
+    /// `2.0` or `3.0`, for messages.
+    name: &'static str,
+    /// Cargo features that make the cdylib export this version's functions.
+    features: &'static [&'static str],
+    /// The functions the binary must export, and nothing else.
+    exports: &'static [&'static str],
+    /// Platform directory of the Linux x86_64 binary under `binaries/`.
+    linux_dir: &'static str,
+    /// Subdirectory of `target/fmu/` for the archives ("" for the top level).
+    out_subdir: &'static str,
+    /// The attribute that carries the GUID / instantiation token in the XML.
+    token_attribute: &'static str,
+    /// The XML and the documentation of an FMU in this version.
+    xml: fn(&Fmu) -> String,
+    docs: fn(&Fmu) -> String,
+}
+
+/// FMI 2.0 (the archives in `target/fmu/`) and FMI 3.0 (`target/fmu/fmi3/`).
+static VERSIONS: [Version; 2] = [
+    Version {
+        name: "2.0",
+        features: &[],
+        exports: &fmi_layer::fmi2::EXPORTED_FUNCTIONS,
+        linux_dir: "linux64",
+        out_subdir: "",
+        token_attribute: "guid",
+        xml: |f| (f.xml)(),
+        docs: |f| (f.docs)(),
+    },
+    Version {
+        name: "3.0",
+        features: &["fmi3"],
+        exports: &fmi_layer::fmi3::EXPORTED_FUNCTIONS,
+        linux_dir: "x86_64-linux",
+        out_subdir: "fmi3",
+        token_attribute: "instantiationToken",
+        xml: |f| (f.xml3)(),
+        docs: |f| (f.docs3)(),
+    },
+];
 
 fn identifier<M: Model>() -> &'static str {
     M::info().model_identifier
@@ -50,6 +96,8 @@ impl Fmu {
             model_identifier: identifier::<M>,
             xml: model_description_xml::<M>,
             docs: documentation_html::<M>,
+            xml3: fmi_layer::fmi3::model_description_xml::<M>,
+            docs3: fmi_layer::docs::documentation_html_fmi3::<M>,
             guid: guid::<M>,
             check: check_table::<M>,
             committed_xml,
@@ -84,11 +132,15 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-fn build_cdylib(root: &Path, crate_name: &str) -> Result<PathBuf> {
+fn build_cdylib(root: &Path, crate_name: &str, features: &[&str]) -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
-        .current_dir(root)
-        .args(["build", "--release", "-p", crate_name, "--lib"])
+    let mut cmd = Command::new(&cargo);
+    cmd.current_dir(root)
+        .args(["build", "--release", "-p", crate_name, "--lib"]);
+    if !features.is_empty() {
+        cmd.args(["--features", &features.join(",")]);
+    }
+    let status = cmd
         .status()
         .map_err(|e| format!("cannot run {cargo}: {e}"))?;
     if !status.success() {
@@ -126,16 +178,16 @@ fn exported_symbols(so: &Path) -> Result<Vec<String>> {
         .collect())
 }
 
-fn check_exports(so: &Path) -> Result {
+fn check_exports(so: &Path, exports: &[&str]) -> Result {
     let syms = exported_symbols(so)?;
-    let missing: Vec<&str> = EXPORTED_FUNCTIONS
+    let missing: Vec<&str> = exports
         .iter()
         .copied()
         .filter(|f| !syms.iter().any(|s| s == f))
         .collect();
     let extra: Vec<&String> = syms
         .iter()
-        .filter(|s| !EXPORTED_FUNCTIONS.contains(&s.as_str()))
+        .filter(|s| !exports.contains(&s.as_str()))
         .collect();
     if !missing.is_empty() {
         return Err(format!(
@@ -146,7 +198,7 @@ fn check_exports(so: &Path) -> Result {
     }
     if !extra.is_empty() {
         return Err(format!(
-            "{} exports symbols besides the FMI functions: {:?} (see crates/fmi-layer/fmi2.map)",
+            "{} exports symbols besides the FMI functions: {:?} (see crates/fmi-layer/fmi*.map)",
             so.display(),
             extra
         ));
@@ -154,7 +206,7 @@ fn check_exports(so: &Path) -> Result {
     Ok(())
 }
 
-fn write_fmu(path: &Path, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result {
+fn write_fmu(path: &Path, dir: &str, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result {
     let file = std::fs::File::create(path)
         .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
@@ -162,7 +214,7 @@ fn write_fmu(path: &Path, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result 
         .compression_method(zip::CompressionMethod::Deflated);
     let entries: [(String, &[u8]); 3] = [
         ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{id}.so"), so),
+        (format!("binaries/{dir}/{id}.so"), so),
         ("documentation/index.html".into(), docs.as_bytes()),
     ];
     for (name, bytes) in entries {
@@ -188,12 +240,12 @@ fn read_entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Resul
 
 /// Read the archive back: entries present, XML and docs equal to the table's, the GUID in the
 /// XML equal to the binary's, every FMI function exported and nothing else.
-fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
+fn verify_fmu(path: &Path, fmu: &Fmu, v: &Version, tmp: &Path) -> Result {
     let id = (fmu.model_identifier)();
     let file =
         std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
     let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
-    let so_name = format!("binaries/linux64/{id}.so");
+    let so_name = format!("binaries/{}/{id}.so", v.linux_dir);
     let mut names: Vec<String> = archive
         .file_names()
         .map(|n| {
@@ -216,20 +268,21 @@ fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
     }
     let xml = String::from_utf8(read_entry(&mut archive, "modelDescription.xml")?)
         .map_err(|_| "modelDescription.xml is not UTF-8".to_string())?;
-    if xml != (fmu.xml)() {
+    if xml != (v.xml)(fmu) {
         return Err(format!(
             "{}: modelDescription.xml differs from the table",
             path.display()
         ));
     }
     let guid = (fmu.guid)();
-    if !xml.contains(&format!("guid=\"{guid}\"")) {
+    if !xml.contains(&format!("{}=\"{guid}\"", v.token_attribute)) {
         return Err(format!(
-            "{}: modelDescription.xml does not carry GUID {guid}",
-            path.display()
+            "{}: modelDescription.xml does not carry {} {guid}",
+            path.display(),
+            v.token_attribute
         ));
     }
-    if read_entry(&mut archive, "documentation/index.html")? != (fmu.docs)().into_bytes() {
+    if read_entry(&mut archive, "documentation/index.html")? != (v.docs)(fmu).into_bytes() {
         return Err(format!(
             "{}: documentation/index.html differs",
             path.display()
@@ -238,7 +291,7 @@ fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
     let so = read_entry(&mut archive, &so_name)?;
     let extracted = tmp.join(format!("{id}.so"));
     std::fs::write(&extracted, &so).map_err(|e| format!("{}: {e}", extracted.display()))?;
-    check_exports(&extracted)?;
+    check_exports(&extracted, v.exports)?;
     Ok(())
 }
 
@@ -268,7 +321,7 @@ fn committed(root: &Path, fmu: &Fmu, update: bool) -> Result {
     Ok(())
 }
 
-fn package(root: &Path, fmu: &Fmu) -> Result<PathBuf> {
+fn package(root: &Path, fmu: &Fmu, v: &Version) -> Result<PathBuf> {
     (fmu.check)().map_err(|p| {
         format!(
             "{}: inconsistent variable table:\n  {}",
@@ -277,16 +330,24 @@ fn package(root: &Path, fmu: &Fmu) -> Result<PathBuf> {
         )
     })?;
     let id = (fmu.model_identifier)();
-    let so_path = build_cdylib(root, fmu.crate_name)?;
-    check_exports(&so_path)?;
+    let so_path = build_cdylib(root, fmu.crate_name, v.features)?;
+    check_exports(&so_path, v.exports)
+        .map_err(|e| format!("FMI {} binary of {}: {e}", v.name, fmu.crate_name))?;
     let so = std::fs::read(&so_path).map_err(|e| format!("{}: {e}", so_path.display()))?;
-    let out_dir = target_dir(root).join("fmu");
+    let out_dir = target_dir(root).join("fmu").join(v.out_subdir);
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let fmu_path = out_dir.join(format!("{id}.fmu"));
-    write_fmu(&fmu_path, id, &(fmu.xml)(), &(fmu.docs)(), &so)?;
+    write_fmu(
+        &fmu_path,
+        v.linux_dir,
+        id,
+        &(v.xml)(fmu),
+        &(v.docs)(fmu),
+        &so,
+    )?;
     let tmp = out_dir.join(format!(".{id}.check"));
     std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    let verified = verify_fmu(&fmu_path, fmu, &tmp);
+    let verified = verify_fmu(&fmu_path, fmu, v, &tmp);
     let _ = std::fs::remove_dir_all(&tmp);
     verified?;
     Ok(fmu_path)
@@ -327,8 +388,18 @@ fn run() -> Result {
             committed(&root, fmu, update)?;
             continue;
         }
-        let path = package(&root, fmu)?;
-        println!("{}: {} ({})", fmu.crate_name, path.display(), (fmu.guid)());
+        // FMI 3.0 first, so that the last build of each cdylib is the default (FMI 2.0) one
+        // that the Rust tests load from target/release.
+        for v in VERSIONS.iter().rev() {
+            let path = package(&root, fmu, v)?;
+            println!(
+                "{} (FMI {}): {} ({})",
+                fmu.crate_name,
+                v.name,
+                path.display(),
+                (fmu.guid)()
+            );
+        }
     }
     if check || update {
         return system::SYSTEM.check();

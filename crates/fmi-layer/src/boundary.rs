@@ -53,7 +53,13 @@ pub unsafe fn with_instance<M: Model>(
         return Status::Error;
     };
     let result = guard(|| {
-        inst.log_call(|| format!("{} called in state {:?}", func.name(), inst.state()));
+        inst.log_call(|| {
+            format!(
+                "{} called in state {:?}",
+                func.name_in(inst.interface()),
+                inst.state()
+            )
+        });
         inst.check_state(func)?;
         body(inst)
     });

@@ -29,6 +29,15 @@ fn opt<T: std::fmt::Display>(x: Option<T>) -> String {
 /// causality, variability, type, start, unit, min, max, description), then
 /// [`crate::table::ModelInfo::documentation_html`].
 pub fn documentation_html<M: Model>() -> String {
+    documentation::<M>("2.0", "GUID")
+}
+
+/// The FMI 3.0 archive's `index.html`: as [`documentation_html`], for FMI 3.0.
+pub fn documentation_html_fmi3<M: Model>() -> String {
+    documentation::<M>("3.0", "Instantiation token")
+}
+
+fn documentation<M: Model>(version: &str, token: &str) -> String {
     let info = M::info();
     let e = html_escape;
     let mut h = String::new();
@@ -47,9 +56,12 @@ pub fn documentation_html<M: Model>() -> String {
     h.push_str("<table>\n");
     let de = info.default_experiment;
     for (k, v) in [
-        ("FMI version", "2.0 Co-Simulation".to_string()),
+        (
+            "FMI version",
+            format!("{version}: Co-Simulation and Model Exchange in one archive"),
+        ),
         ("Model identifier", info.model_identifier.to_string()),
-        ("GUID", guid::<M>()),
+        (token, guid::<M>()),
         ("Version", info.version.to_string()),
         ("Author", info.author.to_string()),
         (

@@ -980,6 +980,13 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`: fills `out` only when every value reference is valid.
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
+        if self.iface.is_fmi3() && vrs.len() == 1 {
+            // FMI 3.0's independent variable `time`, which the table does not hold.
+            if vrs[0] == crate::structure::time_value_reference::<M>() {
+                out[0] = self.layer.time;
+                return Ok(());
+            }
+        }
         for &vr in vrs {
             self.check_readable(self.lookup_typed(vr, VarType::Real)?)?;
         }
@@ -1017,6 +1024,38 @@ impl<M: Model> Instance<M> {
             *o = i32::from(self.model.get_boolean(vr).map_err(|e| with_name(v, e))?);
         }
         Ok(())
+    }
+
+    /// A getter or setter of a type no variable of the table has (`type_name`, e.g. `Float32`):
+    /// the empty call succeeds, any value reference is an error naming what it is.
+    pub fn check_absent(&self, vrs: &[u32], type_name: &str) -> FmiResult {
+        match vrs.first() {
+            None => Ok(()),
+            Some(&vr) => match self.lookup(vr) {
+                Ok(v) => Err(FmiError::error(format!(
+                    "variable {} (value reference {vr}) is of type {:?}, not {type_name}",
+                    v.name,
+                    v.kind.var_type()
+                ))),
+                Err(e) => Err(e),
+            },
+        }
+    }
+
+    /// The knowns unknown `vr` depends on and the kind of the dependency (`"fixed"` or
+    /// `"dependent"`), as `<ModelStructure>` declares them.
+    pub fn dependencies(&self, vr: u32) -> FmiResult<crate::structure::Unknown> {
+        let v = self.lookup(vr)?;
+        crate::structure::outputs::<M>()
+            .into_iter()
+            .chain(crate::structure::derivatives::<M>())
+            .find(|u| u.vr == vr)
+            .ok_or_else(|| {
+                FmiError::error(format!(
+                    "{} is not an output or a state derivative, so it has no declared dependencies",
+                    v.name
+                ))
+            })
     }
 
     /// `fmi2GetString` / `fmi2SetString`: the table has no String variables, so any value

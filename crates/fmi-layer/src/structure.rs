@@ -106,3 +106,11 @@ pub fn initial_unknowns<M: Model>() -> Vec<u32> {
         .map(|v| v.value_reference)
         .collect()
 }
+
+/// The value reference of FMI 3.0's independent variable `time`: the smallest one the table does
+/// not use (FMI 2.0 has no such variable).
+pub fn time_value_reference<M: Model>() -> u32 {
+    (0..)
+        .find(|vr| M::variables().iter().all(|v| v.value_reference != *vr))
+        .unwrap_or(u32::MAX)
+}
