@@ -1,27 +1,28 @@
-//! A strict, model-agnostic FMI 2.0 Co-Simulation layer.
+//! A strict, model-agnostic FMI layer: FMI 2.0 and FMI 3.0, Co-Simulation and Model Exchange,
+//! from one variable table and one model.
 //!
-//! A model implements [`Model`] and describes its variables in a table ([`table::Variable`]);
-//! [`export_fmi2!`] then expands to the `extern "C"` functions of the standard, and
-//! [`model_description_xml`] / [`documentation_html`] write the files of the FMU archive.
+//! A model implements [`Model`] and describes its variables in a table ([`table::Variable`],
+//! [`variable_table!`]) and its continuous states in [`table::ModelInfo`]. The layout makes the
+//! version split visible:
+//! - the version-independent core: [`table`], [`model`], [`instance`] (the state machine of all
+//!   four interfaces), [`structure`], [`boundary`] (the C boundary: panics, NULL, state masks,
+//!   pointers), [`check`], [`guid`], [`docs`], [`bytes`], [`logging`];
+//! - [`fmi2`]: the FMI 2.0 C functions, [`export_fmi2!`] and the FMI 2.0 `modelDescription.xml`;
+//! - [`fmi3`]: the FMI 3.0 C functions, [`export_fmi3!`] and the FMI 3.0 `modelDescription.xml`.
 //!
 //! # A cdylib FMU crate
 //! ```ignore
-//! // src/lib.rs
+//! // src/lib.rs: one binary per FMI version from the same model
+//! #[cfg(not(feature = "fmi3"))]
 //! fmi_layer::export_fmi2!(my_crate::MyModel);
+//! #[cfg(feature = "fmi3")]
+//! fmi_layer::export_fmi3!(my_crate::MyModel);
 //! ```
-//! `Cargo.toml` needs `crate-type = ["cdylib", "rlib"]`. rustc exports only `#[no_mangle]`
-//! functions from a cdylib, but that includes those of dependencies (fmi-sys has one); to
-//! export exactly the FMI functions, the crate's `build.rs` passes the version script
-//! `crates/fmi-layer/fmi2.map` (also [`VERSION_SCRIPT`]) to the linker:
-//! ```ignore
-//! fn main() {
-//!     let map = concat!(env!("CARGO_MANIFEST_DIR"), "/crates/fmi-layer/fmi2.map");
-//!     println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={map}");
-//!     println!("cargo:rerun-if-changed={map}");
-//! }
-//! ```
-//! (adjust the path to where the crate lives relative to `crates/fmi-layer`). `fmu-build`
-//! checks the exported symbols of every packaged binary.
+//! `Cargo.toml` needs `crate-type = ["cdylib", "rlib"]` and a feature `fmi3 = []`. rustc exports
+//! only `#[no_mangle]` functions from a cdylib, but that includes those of dependencies (fmi-sys
+//! has one); to export exactly the FMI functions, the link passes the version script
+//! `crates/fmi-layer/fmi2.map` or `fmi3.map` ([`fmi2::VERSION_SCRIPT`], [`fmi3::VERSION_SCRIPT`]).
+//! `fmu-build` checks the exported symbols of every packaged binary.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
