@@ -223,10 +223,21 @@ fn main() {
             (fmu2.get_real)(fmu2.c, VR_OUT.as_ptr(), 7, y.as_mut_ptr());
             black_box(&y);
         });
+        let mut t3 = 0.0;
+        let fmu3 = Fmu::new(&l, model);
+        let step_only = time(n, |_| unsafe {
+            (fmu3.do_step)(fmu3.c, t3, h, 1);
+            t3 += h;
+        });
         assert!(y.iter().all(|v| v.is_finite()));
         println!(
             "{label:<34} {core:>10.1} {fmi_ns:>10.1} {:>9.0}% {fmi_set:>10.1}",
             (fmi_ns - core) / core * 100.0
+        );
+        println!(
+            "{:<34} fmi2DoStep alone {step_only:.1} ns; the whole step (set 2 + DoStep + get 7) is {:.2}x it",
+            "",
+            fmi_set / step_only
         );
         println!(
             "{:<34} bare step {core_step:.1} ns, step + 7x output() {core_each:.1} ns (FMI vs that: {:+.0}%), Drivetrain::clone {clone_ns:.1} ns",

@@ -394,11 +394,13 @@ impl Model for GearboxFmu {
                 match &mut self.sim {
                     Some(sim) => {
                         let mut u = sim.inputs();
-                        let mut du = sim.input_slopes();
                         u[i] = value;
-                        du[i] = 0.0;
                         sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
-                        sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+                        let mut du = sim.input_slopes();
+                        if du[i] != 0.0 {
+                            du[i] = 0.0;
+                            sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+                        }
                     }
                     None => {
                         self.inputs[i] = value;

@@ -246,12 +246,32 @@ impl StateSpace {
         self.natural_frequencies_hz.last().copied().unwrap_or(0.0) * 2.0 * std::f64::consts::PI
     }
 
-    /// All outputs for state `x` (2n entries) and inputs `u`.
+    /// All outputs for state `x` (2n entries) and inputs `u`, in one pass over the rows of C;
+    /// each equals [`StateSpace::output`] bit for bit (the same sums in the same order).
     pub fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Outputs {
+        // Column by column of C (column-major: column k holds every output's coefficient of
+        // x_k), so the seven sums run side by side; each still adds its terms in index order.
         let mut y = [0.0; N_OUTPUTS];
-        for (i, yi) in y.iter_mut().enumerate() {
-            *yi = self.output(Output::ALL[i], x, u);
+        let mut columns = self.c.as_slice().chunks_exact(N_OUTPUTS).zip(x);
+        if let Some((col, &xk)) = columns.next() {
+            for (yr, c) in y.iter_mut().zip(col) {
+                *yr = c * xk;
+            }
         }
+        for (col, &xk) in columns {
+            for (yr, c) in y.iter_mut().zip(col) {
+                *yr += c * xk;
+            }
+        }
+        for (r, yr) in y.iter_mut().enumerate() {
+            *yr = *yr + self.d[(r, 0)] * u[0] + self.d[(r, 1)] * u[1];
+        }
+        let (vib, delta, sync) = (
+            Output::DeltaVib as usize,
+            Output::Delta as usize,
+            Output::DeltaSync as usize,
+        );
+        y[vib] = y[delta] - y[sync];
         Outputs {
             delta: y[0],
             delta_sync: y[1],
@@ -272,8 +292,16 @@ impl StateSpace {
         }
         let r = which as usize;
         let nx = self.states();
-        let row = &self.c_rows.as_slice()[r * nx..(r + 1) * nx];
-        let cx: f64 = row.iter().zip(x).map(|(c, x)| c * x).sum();
+        self.affine(r, &self.c_rows.as_slice()[r * nx..(r + 1) * nx], x, u)
+    }
+
+    /// Output `r`'s row of C times x, plus its row of D times u, summed in index order from the
+    /// first product (as [`StateSpace::outputs`] sums).
+    #[inline(always)]
+    fn affine(&self, r: usize, row: &[f64], x: &[f64], u: &[f64; 2]) -> f64 {
+        let mut terms = row.iter().zip(x).map(|(c, x)| c * x);
+        let first = terms.next().unwrap_or(0.0);
+        let cx = terms.fold(first, |acc, t| acc + t);
         cx + self.d[(r, 0)] * u[0] + self.d[(r, 1)] * u[1]
     }
 

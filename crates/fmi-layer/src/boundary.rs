@@ -42,7 +42,8 @@ unsafe fn instance_mut<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Instance<
 /// function's name; a panic puts the instance in state `Error`.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// `c` is NULL or a pointer returned by an instantiate function of the same model and not
+/// yet freed, and no other call on the same instance runs concurrently.
 pub unsafe fn with_instance<M: Model>(
     c: *mut c_void,
     func: Func,

@@ -641,6 +641,46 @@ impl VrIndex {
     }
 }
 
+/// Longest value-reference list whose verdict [`Verdict`] remembers.
+const VERDICT_MAX: usize = 16;
+
+/// A value-reference list that passed the per-variable checks of a get or set of Reals (known,
+/// of type Real, readable or settable in `state`), with the table rows it named. An importer
+/// passes the same list on every communication step; while the list and the state are the same,
+/// the verdict stands and only the checks on the values themselves are repeated.
+#[derive(Debug, Clone, Copy)]
+struct Verdict {
+    state: FmiState,
+    len: usize,
+    vrs: [u32; VERDICT_MAX],
+    rows: [u32; VERDICT_MAX],
+    only_inputs: bool,
+}
+
+impl Verdict {
+    fn new(state: FmiState, vrs: &[u32], rows: impl Iterator<Item = usize>) -> Option<Verdict> {
+        if vrs.len() > VERDICT_MAX {
+            return None;
+        }
+        let mut v = Verdict {
+            state,
+            len: vrs.len(),
+            vrs: [0; VERDICT_MAX],
+            rows: [0; VERDICT_MAX],
+            only_inputs: false,
+        };
+        v.vrs[..vrs.len()].copy_from_slice(vrs);
+        for (slot, row) in v.rows.iter_mut().zip(rows) {
+            *slot = row as u32;
+        }
+        Some(v)
+    }
+
+    fn holds_for(&self, state: FmiState, vrs: &[u32]) -> bool {
+        self.state == state && self.len == vrs.len() && self.vrs[..self.len] == *vrs
+    }
+}
+
 /// One instance of model `M` with the FMI layer's state.
 pub struct Instance<M: Model> {
     model: M,
@@ -654,6 +694,10 @@ pub struct Instance<M: Model> {
     log: LogSink,
     enabled: [bool; CATEGORIES.len()],
     snapshots: Vec<Box<Snapshot<M>>>,
+    /// The last list `get_real` accepted.
+    get_verdict: std::cell::RefCell<Option<Verdict>>,
+    /// The last list `set_real` accepted.
+    set_verdict: Option<Verdict>,
 }
 
 impl<M: Model> Instance<M> {
@@ -679,6 +723,8 @@ impl<M: Model> Instance<M> {
             log,
             enabled,
             snapshots: Vec::new(),
+            get_verdict: std::cell::RefCell::new(None),
+            set_verdict: None,
         }
     }
 
@@ -963,6 +1009,17 @@ impl<M: Model> Instance<M> {
             self.lookup(vr)
                 .is_ok_and(|v| v.causality == Causality::Input)
         });
+        self.apply_checked(vrs, values, only_inputs, set)
+    }
+
+    /// [`Instance::apply_all`] with `only_inputs` known.
+    fn apply_checked<T: Copy>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T],
+        only_inputs: bool,
+        set: impl Fn(&mut M, u32, T) -> crate::ModelResult<()>,
+    ) -> FmiResult {
         if vrs.len() == 1 || only_inputs {
             for (&vr, &x) in vrs.iter().zip(values) {
                 set(&mut self.model, vr, x)?;
@@ -980,15 +1037,25 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`: fills `out` only when every value reference is valid.
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
-        if self.iface.is_fmi3() && vrs.len() == 1 {
-            // FMI 3.0's independent variable `time`, which the table does not hold.
-            if vrs[0] == crate::structure::time_value_reference::<M>() {
-                out[0] = self.layer.time;
-                return Ok(());
+        let state = self.layer.state;
+        let known = self
+            .get_verdict
+            .borrow()
+            .as_ref()
+            .is_some_and(|v| v.holds_for(state, vrs));
+        if !known {
+            if self.iface.is_fmi3() && vrs.len() == 1 {
+                // FMI 3.0's independent variable `time`, which the table does not hold.
+                if vrs[0] == crate::structure::time_value_reference::<M>() {
+                    out[0] = self.layer.time;
+                    return Ok(());
+                }
             }
-        }
-        for &vr in vrs {
-            self.check_readable(self.lookup_typed(vr, VarType::Real)?)?;
+            for &vr in vrs {
+                self.check_readable(self.lookup_typed(vr, VarType::Real)?)?;
+            }
+            let rows = vrs.iter().filter_map(|&vr| self.index.row(vr));
+            *self.get_verdict.borrow_mut() = Verdict::new(state, vrs, rows);
         }
         if self.model.get_reals(vrs, out).is_ok() {
             return Ok(());
@@ -1078,9 +1145,34 @@ impl<M: Model> Instance<M> {
     /// applied.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         Self::check_pairs(vrs, values)?;
+        let state = self.layer.state;
+        if let Some(verdict) = self
+            .set_verdict
+            .as_ref()
+            .filter(|v| v.holds_for(state, vrs))
+        {
+            // The list was accepted before in this state: only the values are new.
+            let vars = M::variables();
+            for (&row, &x) in verdict.rows[..verdict.len].iter().zip(values) {
+                Self::check_real_value(&vars[row as usize], x)?;
+            }
+            let only_inputs = verdict.only_inputs;
+            return self.apply_checked(vrs, values, only_inputs, |m, vr, x| m.set_real(vr, x));
+        }
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.lookup_typed(vr, VarType::Real)?;
             self.check_settable(v)?;
+            Self::check_real_value(v, x)?;
+        }
+        let rows = || vrs.iter().filter_map(|&vr| self.index.row(vr));
+        let only_inputs = rows().all(|r| M::variables()[r].causality == Causality::Input);
+        self.set_verdict = Verdict::new(state, vrs, rows()).map(|v| Verdict { only_inputs, ..v });
+        self.apply_checked(vrs, values, only_inputs, |m, vr, x| m.set_real(vr, x))
+    }
+
+    /// A Real value for variable `v`: finite and within the table's min/max.
+    fn check_real_value(v: &Variable, x: f64) -> FmiResult {
+        {
             if !x.is_finite() {
                 return Err(FmiError::error(format!("{} = {x} is not finite", v.name)));
             }
@@ -1107,7 +1199,7 @@ impl<M: Model> Instance<M> {
                 }
             }
         }
-        self.apply_all(vrs, values, |m, vr, x| m.set_real(vr, x))
+        Ok(())
     }
 
     /// `fmi2SetInteger`.
