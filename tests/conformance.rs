@@ -1,17 +1,24 @@
-//! FMI 2.0 Co-Simulation conformance of `Gearbox` through its C ABI.
+//! FMI 2.0 conformance of `Gearbox` through its C ABI, Co-Simulation and Model Exchange.
 //!
-//! The contract is [`CONTRACT`]: one row per function, the states in which FMI 2.0 (section
-//! 4.2.4, state machine of Co-Simulation) allows it, the states in which this FMU accepts it
-//! beyond the standard, and the status a benign call returns where it is allowed. Every row is
-//! driven through every reachable state by [`in_state`] on a fresh instance; a call outside its
-//! states must return `fmi2Error`, log the function name and the reason through the importer's
-//! logger, leave the instance byte-for-byte unchanged (its serialized FMU state), and leave it
-//! usable (reset, initialize, step).
+//! The contract is two tables, [`CONTRACT`] (Co-Simulation, FMI 2.0 section 4.2.4) and
+//! [`ME_CONTRACT`] (Model Exchange, FMI 2.0 section 3.2.3): one row per function, the states in
+//! which the standard's state-machine table allows it, the states in which this FMU accepts it
+//! beyond the standard, and the status a benign call returns where it is allowed. The allowed
+//! states are transcribed from the standard's tables (they agree with the `MASK_fmi2*` macros of
+//! the Modelica Association's Reference FMUs and fmusdk), not from the code. Every row is driven
+//! through every reachable state by [`in_state`] on a fresh instance; a call outside its states
+//! must return `fmi2Error`, log the function name and the reason through the importer's logger,
+//! leave the instance byte-for-byte unchanged (its serialized FMU state), and leave it usable
+//! (reset, initialize, step or evaluate the derivatives).
 //!
-//! Reachable states: Instantiated, InitializationMode, StepComplete, Terminated by calls;
-//! StepFailed and Error by restoring an FMU state serialized in those states (Gearbox itself
-//! never fails a step: every argument error is rejected before the step starts). StepInProgress
-//! and StepCanceled do not exist for this FMU (steps are synchronous).
+//! Reachable Co-Simulation states: Instantiated, InitializationMode, StepComplete, Terminated by
+//! calls; StepFailed and Error by restoring an FMU state serialized in those states (Gearbox
+//! itself never fails a step: every argument error is rejected before the step starts).
+//! StepInProgress and StepCanceled do not exist for this FMU (steps are synchronous).
+//!
+//! Reachable Model Exchange states: Instantiated, InitializationMode, EventMode (after
+//! fmi2ExitInitializationMode), ContinuousTimeMode, Terminated by calls; Error by restoring a
+//! patched FMU state.
 
 #[path = "../fuzz/common/harness.rs"]
 mod harness;
@@ -36,9 +43,12 @@ enum St {
     StepFailed,
     Terminated,
     Error,
+    Event,
+    Cont,
 }
 use St::*;
 
+/// The reachable Co-Simulation states.
 const ALL: &[St] = &[
     Instantiated,
     Init,
@@ -47,6 +57,16 @@ const ALL: &[St] = &[
     Terminated,
     Error,
 ];
+
+/// The reachable Model Exchange states.
+const ME_ALL: &[St] = &[Instantiated, Init, Event, Cont, Terminated, Error];
+
+/// The interface an instance is created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Iface {
+    Cs,
+    Me,
+}
 
 /// The FMI functions that take an instance (fmi2Instantiate, fmi2FreeInstance,
 /// fmi2GetTypesPlatform and fmi2GetVersion are tested on their own below).
@@ -82,6 +102,16 @@ enum F {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 /// THE CONTRACT: (function, states where FMI 2.0 allows it, states where this FMU accepts it
@@ -89,7 +119,8 @@ enum F {
 ///
 /// - Reading in Instantiated is an extension: parameters and inputs only (their start or set
 ///   values); outputs and calculated parameters are rejected there (tested below).
-/// - fmi2GetDirectionalDerivative is allowed but not provided: fmi2Error ("not provided").
+/// - fmi2GetDirectionalDerivative (outputs w.r.t. inputs) is provided.
+/// - The Model Exchange functions do not belong to Co-Simulation: rejected in every state.
 /// - fmi2CancelStep is allowed only in StepInProgress, which never exists.
 /// - fmi2GetIntegerStatus has no kind to answer, fmi2GetStringStatus(fmi2PendingStatus) has
 ///   nothing pending: fmi2Discard, as the standard prescribes for a kind not provided.
@@ -115,7 +146,7 @@ const CONTRACT: &[(F, &[St], &[St], u32)] = &[
     (F::SerializedFMUstateSize,   ALL,                                                    &[], OK),
     (F::SerializeFMUstate,        ALL,                                                    &[], OK),
     (F::DeSerializeFMUstate,      ALL,                                                    &[], OK),
-    (F::GetDirectionalDerivative, &[Init, StepComplete, StepFailed, Terminated, Error],  &[], ERROR),
+    (F::GetDirectionalDerivative, &[Init, StepComplete, StepFailed, Terminated, Error],  &[], OK),
     (F::SetRealInputDerivatives,  &[Instantiated, Init, StepComplete],                    &[], OK),
     (F::GetRealOutputDerivatives, &[StepComplete, StepFailed, Terminated, Error],         &[], OK),
     (F::DoStep,                   &[StepComplete],                                        &[], OK),
@@ -125,7 +156,103 @@ const CONTRACT: &[(F, &[St], &[St], u32)] = &[
     (F::GetIntegerStatus,         &[StepComplete, StepFailed, Terminated],                &[], DISCARD),
     (F::GetBooleanStatus,         &[StepComplete, StepFailed, Terminated],                &[], OK),
     (F::GetStringStatus,          &[StepComplete, StepFailed, Terminated],                &[], DISCARD),
+    (F::EnterEventMode,           &[],                                                    &[], ERROR),
+    (F::NewDiscreteStates,        &[],                                                    &[], ERROR),
+    (F::EnterContinuousTimeMode,  &[],                                                    &[], ERROR),
+    (F::CompletedIntegratorStep,  &[],                                                    &[], ERROR),
+    (F::SetTime,                  &[],                                                    &[], ERROR),
+    (F::SetContinuousStates,      &[],                                                    &[], ERROR),
+    (F::GetDerivatives,           &[],                                                    &[], ERROR),
+    (F::GetEventIndicators,       &[],                                                    &[], ERROR),
+    (F::GetContinuousStates,      &[],                                                    &[], ERROR),
+    (F::GetNominalsOfContinuousStates, &[],                                               &[], ERROR),
 ];
+
+/// THE MODEL EXCHANGE CONTRACT (FMI 2.0 section 3.2.3, table of the ME state machine), same
+/// columns as [`CONTRACT`].
+///
+/// - Reading in Instantiated is the same extension as in Co-Simulation.
+/// - fmi2GetEventIndicators has no indicators to return (nz = 0): fmi2OK with an empty array.
+/// - The Co-Simulation functions (fmi2DoStep, status queries, input/output derivatives,
+///   fmi2CancelStep) do not belong to Model Exchange: rejected in every state.
+#[rustfmt::skip]
+const ME_CONTRACT: &[(F, &[St], &[St], u32)] = &[
+    (F::SetDebugLogging,          ME_ALL,                                      &[], OK),
+    (F::SetupExperiment,          &[Instantiated],                             &[], OK),
+    (F::EnterInitializationMode,  &[Instantiated],                             &[], OK),
+    (F::ExitInitializationMode,   &[Init],                                     &[], OK),
+    (F::Terminate,                &[Event, Cont],                              &[], OK),
+    (F::Reset,                    ME_ALL,                                      &[], OK),
+    (F::GetReal,                  &[Init, Event, Cont, Terminated, Error],     &[Instantiated], OK),
+    (F::GetInteger,               &[Init, Event, Cont, Terminated, Error],     &[Instantiated], OK),
+    (F::GetBoolean,               &[Init, Event, Cont, Terminated, Error],     &[Instantiated], OK),
+    (F::GetString,                &[Init, Event, Cont, Terminated, Error],     &[Instantiated], OK),
+    (F::SetReal,                  &[Instantiated, Init, Event, Cont],          &[], OK),
+    (F::SetInteger,               &[Instantiated, Init, Event, Cont],          &[], OK),
+    (F::SetBoolean,               &[Instantiated, Init, Event, Cont],          &[], OK),
+    (F::SetString,                &[Instantiated, Init, Event, Cont],          &[], OK),
+    (F::GetFMUstate,              ME_ALL,                                      &[], OK),
+    (F::SetFMUstate,              ME_ALL,                                      &[], OK),
+    (F::FreeFMUstate,             ME_ALL,                                      &[], OK),
+    (F::SerializedFMUstateSize,   ME_ALL,                                      &[], OK),
+    (F::SerializeFMUstate,        ME_ALL,                                      &[], OK),
+    (F::DeSerializeFMUstate,      ME_ALL,                                      &[], OK),
+    (F::GetDirectionalDerivative, &[Init, Event, Cont, Terminated, Error],     &[], OK),
+    (F::SetRealInputDerivatives,  &[],                                         &[], ERROR),
+    (F::GetRealOutputDerivatives, &[],                                         &[], ERROR),
+    (F::DoStep,                   &[],                                         &[], ERROR),
+    (F::CancelStep,               &[],                                         &[], ERROR),
+    (F::GetStatus,                &[],                                         &[], ERROR),
+    (F::GetRealStatus,            &[],                                         &[], ERROR),
+    (F::GetIntegerStatus,         &[],                                         &[], ERROR),
+    (F::GetBooleanStatus,         &[],                                         &[], ERROR),
+    (F::GetStringStatus,          &[],                                         &[], ERROR),
+    (F::EnterEventMode,           &[Event, Cont],                              &[], OK),
+    (F::NewDiscreteStates,        &[Event],                                    &[], OK),
+    (F::EnterContinuousTimeMode,  &[Event],                                    &[], OK),
+    (F::CompletedIntegratorStep,  &[Cont],                                     &[], OK),
+    (F::SetTime,                  &[Event, Cont],                              &[], OK),
+    (F::SetContinuousStates,      &[Cont],                                     &[], OK),
+    (F::GetDerivatives,           &[Event, Cont, Terminated, Error],           &[], OK),
+    (F::GetEventIndicators,       &[Init, Event, Cont, Terminated, Error],     &[], OK),
+    (F::GetContinuousStates,      &[Init, Event, Cont, Terminated, Error],     &[], OK),
+    (F::GetNominalsOfContinuousStates, &[Instantiated, Event, Cont, Terminated, Error], &[], OK),
+];
+
+/// Number of continuous states `Gearbox` exports (x[1]..x[16]).
+const NX: usize = 16;
+
+/// The Model Exchange functions, linked from the `gearbox` rlib (the harness's [`harness::Api`]
+/// carries the functions both interfaces share).
+mod me {
+    use super::sys::{fmi2Boolean, fmi2Component, fmi2EventInfo, fmi2Real, fmi2Status};
+    extern "C" {
+        pub fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status;
+        pub fn fmi2NewDiscreteStates(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status;
+        pub fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status;
+        pub fn fmi2CompletedIntegratorStep(
+            c: fmi2Component,
+            no_prior: fmi2Boolean,
+            enter_event_mode: *mut fmi2Boolean,
+            terminate: *mut fmi2Boolean,
+        ) -> fmi2Status;
+        pub fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status;
+        pub fn fmi2SetContinuousStates(
+            c: fmi2Component,
+            x: *const fmi2Real,
+            nx: usize,
+        ) -> fmi2Status;
+        pub fn fmi2GetDerivatives(c: fmi2Component, dx: *mut fmi2Real, nx: usize) -> fmi2Status;
+        pub fn fmi2GetEventIndicators(c: fmi2Component, z: *mut fmi2Real, nz: usize) -> fmi2Status;
+        pub fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize)
+            -> fmi2Status;
+        pub fn fmi2GetNominalsOfContinuousStates(
+            c: fmi2Component,
+            x: *mut fmi2Real,
+            nx: usize,
+        ) -> fmi2Status;
+    }
+}
 
 /// The C name of a function.
 fn c_name(f: F) -> String {
@@ -141,12 +268,27 @@ fn state_code(s: St) -> u8 {
         StepFailed => 5,
         Terminated => 7,
         Error => 8,
+        Event => 10,
+        Cont => 11,
     }
 }
 
-/// A fresh instance brought into `state` (inputs at rated load, one step done where steps are).
-fn in_state(state: St) -> Fmu {
-    let f = Fmu::new("conformance");
+/// Restore into `f` its own FMU state with the state code patched to `state`.
+fn force_state(f: &Fmu, state: St) {
+    let blob = harness::patch_state_code(&f.blob().unwrap(), state_code(state));
+    let s = f.deserialize(&blob).expect("deserialize a patched state");
+    assert_eq!(f.set_state(s), OK);
+    assert_eq!(f.free_state(s), OK);
+}
+
+/// A fresh instance of `iface` brought into `state` (inputs at rated load; one step done where
+/// steps are; in Continuous-Time Mode, the states read back and set again).
+fn in_state(iface: Iface, state: St) -> Fmu {
+    let ty = match iface {
+        Iface::Cs => sys::fmi2Type_fmi2CoSimulation,
+        Iface::Me => sys::fmi2Type_fmi2ModelExchange,
+    };
+    let f = Fmu::with_type(harness::Api::linked(), "conformance", false, ty);
     if state == Instantiated {
         return f;
     }
@@ -157,17 +299,25 @@ fn in_state(state: St) -> Fmu {
         return f;
     }
     assert_eq!(f.exit(), OK);
+    if iface == Iface::Me {
+        match state {
+            Event => {}
+            Cont => unsafe {
+                assert_eq!(me::fmi2EnterContinuousTimeMode(f.c), OK);
+                assert_eq!(me::fmi2SetTime(f.c, 1e-3), OK);
+            },
+            Terminated => assert_eq!(unsafe { (f.api.terminate)(f.c) }, OK),
+            Error => force_state(&f, Error),
+            _ => unreachable!("{state:?} is not a Model Exchange state"),
+        }
+        return f;
+    }
     assert_eq!(f.step(0.0, 1e-3), OK);
     match state {
         StepComplete => {}
         Terminated => assert_eq!(unsafe { (f.api.terminate)(f.c) }, OK),
-        StepFailed | Error => {
-            let blob = harness::patch_state_code(&f.blob().unwrap(), state_code(state));
-            let s = f.deserialize(&blob).expect("deserialize a patched state");
-            assert_eq!(f.set_state(s), OK);
-            assert_eq!(f.free_state(s), OK);
-        }
-        Instantiated | Init => unreachable!(),
+        StepFailed | Error => force_state(&f, state),
+        _ => unreachable!("{state:?} is not a Co-Simulation state"),
     }
     f
 }
@@ -175,7 +325,6 @@ fn in_state(state: St) -> Fmu {
 /// A benign call of `func` (valid arguments) on `f`.
 fn call(f: &Fmu, func: F) -> u32 {
     let (a, c) = (f.api, f.c);
-    let t = f.time().unwrap_or(1e-3);
     let q = [vr::Q1];
     let jr = [vr::J_ROTOR];
     // SAFETY: every pointer is valid for the length passed with it.
@@ -282,7 +431,7 @@ fn call(f: &Fmu, func: F) -> u32 {
                     v.as_mut_ptr(),
                 )
             }
-            F::DoStep => (a.do_step)(c, t, 1e-3, 1),
+            F::DoStep => (a.do_step)(c, f.time().unwrap_or(1e-3), 1e-3, 1),
             F::CancelStep => (a.cancel_step)(c),
             F::GetStatus => {
                 let mut v = 99;
@@ -308,26 +457,100 @@ fn call(f: &Fmu, func: F) -> u32 {
                 let mut v = std::ptr::null();
                 (a.get_string_status)(c, sys::fmi2StatusKind_fmi2PendingStatus, &mut v)
             }
+            F::EnterEventMode => me::fmi2EnterEventMode(c),
+            F::NewDiscreteStates => {
+                let mut info = sys::fmi2EventInfo {
+                    newDiscreteStatesNeeded: 7,
+                    terminateSimulation: 7,
+                    nominalsOfContinuousStatesChanged: 7,
+                    valuesOfContinuousStatesChanged: 7,
+                    nextEventTimeDefined: 7,
+                    nextEventTime: -1.0,
+                };
+                let st = me::fmi2NewDiscreteStates(c, &mut info);
+                if st == OK {
+                    // no discrete states, no time events: every flag false (section 3.2.2)
+                    assert_eq!(info.newDiscreteStatesNeeded, 0);
+                    assert_eq!(info.terminateSimulation, 0);
+                    assert_eq!(info.nominalsOfContinuousStatesChanged, 0);
+                    assert_eq!(info.valuesOfContinuousStatesChanged, 0);
+                    assert_eq!(info.nextEventTimeDefined, 0);
+                }
+                st
+            }
+            F::EnterContinuousTimeMode => me::fmi2EnterContinuousTimeMode(c),
+            F::CompletedIntegratorStep => {
+                let (mut enter, mut term) = (7, 7);
+                let st = me::fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut term);
+                if st == OK {
+                    assert_eq!((enter, term), (0, 0), "no events, no termination");
+                }
+                st
+            }
+            F::SetTime => me::fmi2SetTime(c, 2e-3),
+            F::SetContinuousStates => {
+                let x = [0.0; NX];
+                me::fmi2SetContinuousStates(c, x.as_ptr(), NX)
+            }
+            F::GetDerivatives => {
+                let mut dx = [f64::NAN; NX];
+                let st = me::fmi2GetDerivatives(c, dx.as_mut_ptr(), NX);
+                if st == OK {
+                    assert!(dx.iter().all(|d| d.is_finite()), "{dx:?}");
+                }
+                st
+            }
+            F::GetEventIndicators => me::fmi2GetEventIndicators(c, nullm(), 0),
+            F::GetContinuousStates => {
+                let mut x = [f64::NAN; NX];
+                let st = me::fmi2GetContinuousStates(c, x.as_mut_ptr(), NX);
+                if st == OK {
+                    assert!(x.iter().all(|v| v.is_finite()), "{x:?}");
+                }
+                st
+            }
+            F::GetNominalsOfContinuousStates => {
+                let mut x = [f64::NAN; NX];
+                let st = me::fmi2GetNominalsOfContinuousStates(c, x.as_mut_ptr(), NX);
+                if st == OK {
+                    assert!(x.iter().all(|v| v.is_finite() && *v > 0.0), "{x:?}");
+                }
+                st
+            }
         }
     }
 }
 
-/// The instance is usable: reset, initialize, a step, finite outputs.
-fn assert_usable(f: &Fmu, ctx: &str) {
+/// The instance is usable: reset, initialize, a step (Co-Simulation) or the derivatives at
+/// the initial states in Continuous-Time Mode (Model Exchange), finite outputs.
+fn assert_usable(f: &Fmu, iface: Iface, ctx: &str) {
     assert_eq!(unsafe { (f.api.reset)(f.c) }, OK, "{ctx}: fmi2Reset");
-    f.init();
+    assert_eq!(f.setup(0.0), OK, "{ctx}");
+    assert_eq!(f.enter(), OK, "{ctx}");
     assert_eq!(
         f.set_reals(&[vr::Q1, vr::Q2], &[768.7e3, 7957.7]),
         OK,
         "{ctx}"
     );
-    assert_eq!(f.step(0.0, 1e-3), OK, "{ctx}: fmi2DoStep after reset");
+    assert_eq!(f.exit(), OK, "{ctx}: {:?}", f.rec.messages());
+    match iface {
+        Iface::Cs => assert_eq!(f.step(0.0, 1e-3), OK, "{ctx}: fmi2DoStep after reset"),
+        Iface::Me => unsafe {
+            assert_eq!(me::fmi2EnterContinuousTimeMode(f.c), OK, "{ctx}");
+            let mut x = [f64::NAN; NX];
+            assert_eq!(me::fmi2GetContinuousStates(f.c, x.as_mut_ptr(), NX), OK);
+            assert_eq!(me::fmi2SetContinuousStates(f.c, x.as_ptr(), NX), OK);
+            let mut dx = [f64::NAN; NX];
+            assert_eq!(me::fmi2GetDerivatives(f.c, dx.as_mut_ptr(), NX), OK);
+            assert!(dx.iter().all(|d| d.is_finite()), "{ctx}: {dx:?}");
+        },
+    }
     assert!(f.outputs().iter().all(|y| y.is_finite()), "{ctx}");
 }
 
-#[test]
-fn contract_table_covers_every_function_once() {
-    let mut names: Vec<String> = CONTRACT.iter().map(|r| c_name(r.0)).collect();
+/// The functions of a contract table with the four that take no instance, sorted.
+fn listed(table: &[(F, &[St], &[St], u32)]) -> Vec<String> {
+    let mut names: Vec<String> = table.iter().map(|r| c_name(r.0)).collect();
     names.extend(
         [
             "fmi2GetTypesPlatform",
@@ -341,21 +564,67 @@ fn contract_table_covers_every_function_once() {
     let before = names.len();
     names.dedup();
     assert_eq!(before, names.len(), "a function is listed twice");
+    names
+}
+
+#[test]
+fn contract_table_covers_every_function_once() {
     let mut exported: Vec<String> = fmi_layer::EXPORTED_FUNCTIONS
         .iter()
         .map(|s| s.to_string())
         .collect();
     exported.sort();
-    assert_eq!(names, exported);
+    assert_eq!(listed(CONTRACT), exported, "Co-Simulation contract");
+    assert_eq!(listed(ME_CONTRACT), exported, "Model Exchange contract");
 }
 
-#[test]
-fn every_function_in_every_state() {
+/// The functions of only one interface: FMI 2.0 section 4 (Co-Simulation) and section 3
+/// (Model Exchange).
+const CS_ONLY: &[F] = &[
+    F::SetRealInputDerivatives,
+    F::GetRealOutputDerivatives,
+    F::DoStep,
+    F::CancelStep,
+    F::GetStatus,
+    F::GetRealStatus,
+    F::GetIntegerStatus,
+    F::GetBooleanStatus,
+    F::GetStringStatus,
+];
+const ME_ONLY: &[F] = &[
+    F::EnterEventMode,
+    F::NewDiscreteStates,
+    F::EnterContinuousTimeMode,
+    F::CompletedIntegratorStep,
+    F::SetTime,
+    F::SetContinuousStates,
+    F::GetDerivatives,
+    F::GetEventIndicators,
+    F::GetContinuousStates,
+    F::GetNominalsOfContinuousStates,
+];
+
+/// The reason a rejected call must give: the function is not part of the instance's interface
+/// at all, or it is called in the wrong state.
+fn rejection_reason(iface: Iface, func: F) -> &'static str {
+    match iface {
+        Iface::Cs if ME_ONLY.contains(&func) => {
+            "not available to an instance of FMI 2.0 Co-Simulation"
+        }
+        Iface::Me if CS_ONLY.contains(&func) => {
+            "not available to an instance of FMI 2.0 Model Exchange"
+        }
+        _ => "illegal call sequence",
+    }
+}
+
+/// Drive every row of `table` through every state of `states` on instances of `iface`.
+fn check_matrix(iface: Iface, table: &[(F, &[St], &[St], u32)], states: &[St]) -> usize {
     let mut cases = 0;
-    for &(func, allowed, extension, expected) in CONTRACT {
-        for &state in ALL {
-            let ctx = format!("{} in {state:?}", c_name(func));
-            let f = in_state(state);
+    for &(func, allowed, extension, expected) in table {
+        for &state in states {
+            let ctx = format!("{iface:?} {} in {state:?}", c_name(func));
+            let f = in_state(iface, state);
             let before = f
                 .blob()
                 .expect("fmi2GetFMUstate and serialization work in every state");
@@ -388,17 +657,30 @@ fn every_function_in_every_state() {
                         && m.category == "logStatusError"
                         && m.instance == "conformance"
                         && m.text.contains(&c_name(func))
-                        && m.text.contains("illegal call sequence")),
-                    "{ctx}: no error message naming the function: {msgs:?}"
+                        && m.text.contains(rejection_reason(iface, func))),
+                    "{ctx}: no error message naming the function and `{}`: {msgs:?}",
+                    rejection_reason(iface, func)
                 );
             }
             f.assert_clean();
-            assert_usable(&f, &ctx);
+            assert_usable(&f, iface, &ctx);
             f.assert_clean();
             cases += 1;
         }
     }
+    cases
+}
+
+#[test]
+fn every_function_in_every_state() {
+    let cases = check_matrix(Iface::Cs, CONTRACT, ALL);
     assert_eq!(cases, CONTRACT.len() * ALL.len());
+}
+
+#[test]
+fn every_model_exchange_function_in_every_state() {
+    let cases = check_matrix(Iface::Me, ME_CONTRACT, ME_ALL);
+    assert_eq!(cases, ME_CONTRACT.len() * ME_ALL.len());
 }
 
 #[test]
@@ -421,6 +703,7 @@ fn null_component_is_rejected_by_every_function() {
     let n = std::ptr::null_mut();
     let mut r = 0.0;
     let mut i = 0;
+    let mut b = 0;
     let mut st = 0;
     let mut s = std::ptr::null_mut();
     let mut sz = 0usize;
@@ -458,6 +741,16 @@ fn null_component_is_rejected_by_every_function() {
             (api.get_integer_status)(n, 0, &mut i),
             (api.get_boolean_status)(n, 3, &mut i),
             (api.get_string_status)(n, 1, &mut strp),
+            me::fmi2EnterEventMode(n),
+            me::fmi2NewDiscreteStates(n, nullm()),
+            me::fmi2EnterContinuousTimeMode(n),
+            me::fmi2CompletedIntegratorStep(n, 1, &mut i, &mut b),
+            me::fmi2SetTime(n, 0.0),
+            me::fmi2SetContinuousStates(n, &r, 1),
+            me::fmi2GetDerivatives(n, &mut r, 1),
+            me::fmi2GetEventIndicators(n, &mut r, 0),
+            me::fmi2GetContinuousStates(n, &mut r, 1),
+            me::fmi2GetNominalsOfContinuousStates(n, &mut r, 1),
         ];
         assert_eq!(results.len(), CONTRACT.len());
         assert!(results.iter().all(|&x| x == ERROR), "{results:?}");
@@ -486,12 +779,6 @@ fn instantiate_rejects_bad_arguments_with_a_message() {
         )
         .is_null());
         for (why, n, ty, g) in [
-            (
-                "Model Exchange",
-                name.as_ptr(),
-                sys::fmi2Type_fmi2ModelExchange,
-                guid.as_ptr(),
-            ),
             ("unknown type", name.as_ptr(), 7, guid.as_ptr()),
             (
                 "wrong GUID",
@@ -538,7 +825,7 @@ fn instantiate_rejects_bad_arguments_with_a_message() {
 
 #[test]
 fn null_arrays_with_zero_and_nonzero_length() {
-    let f = in_state(StepComplete);
+    let f = in_state(Iface::Cs, StepComplete);
     let (a, c) = (f.api, f.c);
     let before = f.blob().unwrap();
     unsafe {
@@ -623,7 +910,7 @@ fn null_arrays_with_zero_and_nonzero_length() {
         );
         assert_eq!(f.free_state(st), OK);
         // a state of another instance is foreign here
-        let g = in_state(StepComplete);
+        let g = in_state(Iface::Cs, StepComplete);
         let other = g.get_state().unwrap();
         assert_eq!((a.set_fmu_state)(c, other), ERROR);
         assert_eq!(g.free_state(other), OK);
@@ -639,7 +926,7 @@ fn null_arrays_with_zero_and_nonzero_length() {
 #[test]
 fn wrong_types_and_unknown_value_references() {
     for state in [Instantiated, Init, StepComplete] {
-        let f = in_state(state);
+        let f = in_state(Iface::Cs, state);
         let before = f.blob().unwrap();
         let (a, c) = (f.api, f.c);
         let mut r = [0.0; 2];
@@ -763,7 +1050,7 @@ fn wrong_types_and_unknown_value_references() {
 
 #[test]
 fn bad_step_arguments_are_rejected_and_change_nothing() {
-    let f = in_state(StepComplete);
+    let f = in_state(Iface::Cs, StepComplete);
     let before = f.blob().unwrap();
     let t = f.time().unwrap();
     for (tc, h) in [
@@ -836,7 +1123,7 @@ fn logger_gets_its_environment_and_categories() {
 
 #[test]
 fn forged_state_codes_in_a_serialized_state_are_rejected() {
-    let f = in_state(StepComplete);
+    let f = in_state(Iface::Cs, StepComplete);
     let blob = f.blob().unwrap();
     // StartAndEnd, StepInProgress, StepCanceled, Fatal and out of range cannot have been saved
     for code in [0u8, 4, 6, 9, 10, 255] {

@@ -298,6 +298,11 @@ impl Fmu {
     }
 
     pub fn with_api(api: Api, name: &str, logging_on: bool) -> Fmu {
+        Fmu::with_type(api, name, logging_on, sys::fmi2Type_fmi2CoSimulation)
+    }
+
+    /// An instance of interface `ty` (fmi2CoSimulation or fmi2ModelExchange).
+    pub fn with_type(api: Api, name: &str, logging_on: bool, ty: sys::fmi2Type) -> Fmu {
         let rec = Recorder::new();
         let cb = rec.callbacks();
         let cname = CString::new(name).unwrap();
@@ -306,7 +311,7 @@ impl Fmu {
         let c = unsafe {
             (api.instantiate)(
                 cname.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
+                ty,
                 guid.as_ptr(),
                 c"file:///nonexistent".as_ptr(),
                 &cb,

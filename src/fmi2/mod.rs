@@ -520,7 +520,9 @@ impl Model for GearboxFmu {
     }
 
     fn get_continuous_states(&self, x: &mut [f64]) -> ModelResult<()> {
-        let sim = self.running()?;
+        // In Initialization Mode (where FMI 2.0 section 3.2.3 allows this call) the states are
+        // the initial ones the present parameters and inputs give, as for `get_real` of x[k].
+        let sim = self.current()?;
         let (z, n) = (sim.state(), sim.system().dof);
         for (k, xk) in x.iter_mut().enumerate() {
             *xk = fmi_index(k, n).map_or(0.0, |i| z[i]);

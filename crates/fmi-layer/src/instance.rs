@@ -491,8 +491,12 @@ impl Func {
             Func::NewDiscreteStates | Func::EnterContinuousTimeMode => EVENT,
             Func::CompletedIntegratorStep | Func::SetContinuousStates => CONT,
             Func::SetTime => EVENT | CONT,
-            Func::GetDerivatives | Func::GetContinuousStates => EVENT | CONT | TERMINATED | ERROR,
-            Func::GetEventIndicators => INIT | EVENT | CONT | TERMINATED | ERROR,
+            Func::GetDerivatives => EVENT | CONT | TERMINATED | ERROR,
+            // The standard's table allows reading the states (and the event indicators) in
+            // Initialization Mode too, unlike the derivatives.
+            Func::GetContinuousStates | Func::GetEventIndicators => {
+                INIT | EVENT | CONT | TERMINATED | ERROR
+            }
             Func::GetNominalsOfContinuousStates => INSTANTIATED | EVENT | CONT | TERMINATED | ERROR,
             _ => 0,
         }
