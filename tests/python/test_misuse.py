@@ -70,15 +70,15 @@ def test_wrong_guid_at_instantiate(model_description, unzipped):
     assert "{wrong}" in text, f"the rejected GUID is not named: {text}"
 
 
-def test_model_exchange_is_rejected(model_description, unzipped):
-    """The FMU is Co-Simulation only: fmi2Instantiate(fmi2ModelExchange) returns NULL."""
-    from fmpy.fmi2 import fmi2ModelExchange
-
+def test_unknown_fmu_type_is_rejected(model_description, unzipped):
+    """fmi2Instantiate with an fmuType that is neither fmi2ModelExchange (0) nor
+    fmi2CoSimulation (1) returns NULL and says why (Model Exchange itself is accepted: see
+    test_model_exchange.py)."""
     s = Slave(model_description, unzipped)
     try:
         c = s.fmu.fmi2Instantiate(
-            b"me",
-            fmi2ModelExchange,
+            b"bad-type",
+            7,
             model_description.guid.encode(),
             b"file:///tmp",
             s._callbacks and __import__("ctypes").byref(s._callbacks),
@@ -306,11 +306,13 @@ def test_unsupported_output_derivative_order(slave_factory, vr):
     assert_error_logged(s, n, "fmi2GetRealOutputDerivatives", "Q1")
 
 
-def test_directional_derivative_is_refused(slave_factory, vr):
+def test_directional_derivative_wrt_a_state_is_refused_in_cs(slave_factory, vr):
+    """In Co-Simulation, FMI 2.0 section 4.2.1 gives partials of outputs w.r.t. inputs only
+    (the full set is in test_directional_derivatives.py)."""
     s = slave_factory()
     s.init()
     n = len(s.messages)
-    assert call_status(s.fmu.getDirectionalDerivative, [vr["M"]], [vr["Q1"]], [1.0]) == FMI2_ERROR
+    assert call_status(s.fmu.getDirectionalDerivative, [vr["M"]], [vr["x[2]"]], [1.0]) == FMI2_ERROR
     assert errors(s, n)
 
 
