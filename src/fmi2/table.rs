@@ -263,8 +263,21 @@ pub fn markdown() -> String {
             unit.unwrap_or("–"),
             text(min),
             text(max),
-            v.description
+            markdown_escape(v.description)
         );
+    }
+    out
+}
+
+/// `text` with the characters Markdown would read as emphasis, code, links, HTML or a cell
+/// boundary backslash-escaped, so that a description such as `i_p*i_2*i_3` renders as written.
+fn markdown_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if matches!(c, '\\' | '*' | '_' | '`' | '|' | '<' | '[' | ']') {
+            out.push('\\');
+        }
+        out.push(c);
     }
     out
 }
