@@ -413,6 +413,32 @@ impl Model for GearboxFmu {
         }
     }
 
+    fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
+        let Some(sim) = &mut self.sim else {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                self.set_real(vr, x)?;
+            }
+            return Ok(());
+        };
+        // Both inputs in one update of the running model; a newly set input holds (slope 0).
+        let (mut u, mut du) = (sim.inputs(), sim.input_slopes());
+        let ramping = du;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let i = match Var::from_vr(vr) {
+                Some(Var::Q1) => 0,
+                Some(Var::Q2) => 1,
+                _ => return Err(unknown(vr, "Real input")),
+            };
+            u[i] = x;
+            du[i] = 0.0;
+        }
+        sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
+        if du != ramping {
+            sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+        }
+        Ok(())
+    }
+
     fn get_integer(&self, vr: u32) -> ModelResult<i32> {
         let p = &self.params;
         Ok(

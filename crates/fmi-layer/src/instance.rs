@@ -1160,8 +1160,10 @@ impl<M: Model> Instance<M> {
             for (&row, &x) in verdict.rows[..verdict.len].iter().zip(values) {
                 Self::check_real_value(&vars[row as usize], x)?;
             }
-            let only_inputs = verdict.only_inputs;
-            return self.apply_checked(vrs, values, only_inputs, |m, vr, x| m.set_real(vr, x));
+            if verdict.only_inputs {
+                return Ok(self.model.set_inputs(vrs, values)?);
+            }
+            return self.apply_checked(vrs, values, false, |m, vr, x| m.set_real(vr, x));
         }
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.lookup_typed(vr, VarType::Real)?;
@@ -1171,7 +1173,10 @@ impl<M: Model> Instance<M> {
         let rows = || vrs.iter().filter_map(|&vr| self.index.row(vr));
         let only_inputs = rows().all(|r| M::variables()[r].causality == Causality::Input);
         self.set_verdict = Verdict::new(state, vrs, rows()).map(|v| Verdict { only_inputs, ..v });
-        self.apply_checked(vrs, values, only_inputs, |m, vr, x| m.set_real(vr, x))
+        if only_inputs {
+            return Ok(self.model.set_inputs(vrs, values)?);
+        }
+        self.apply_checked(vrs, values, false, |m, vr, x| m.set_real(vr, x))
     }
 
     /// A Real value for variable `v`: finite and within the table's min/max.

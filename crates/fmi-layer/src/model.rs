@@ -83,6 +83,17 @@ pub trait Model: Clone + Send + 'static {
     /// sets several inputs in place, without a copy to fall back on.
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
 
+    /// Set several Real inputs at once (`vrs[i]` to `values[i]`), each a Real input of the table
+    /// with a finite value within its bounds: the path of every communication step. The default
+    /// calls [`Model::set_real`] for each; a model may apply them together. Like `set_real` of an
+    /// input, it must not fail for such values.
+    fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.set_real(vr, x)?;
+        }
+        Ok(())
+    }
+
     /// Value of an Integer variable.
     fn get_integer(&self, vr: u32) -> ModelResult<i32> {
         Err(ModelError::error(format!(
