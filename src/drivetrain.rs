@@ -9,7 +9,21 @@ use crate::model::geometry::Ratios;
 use crate::model::params::{ParameterError, Parameters, SolverKind};
 use crate::model::system::{Output, Outputs, StateSpace};
 use crate::solver::exact::{self, DiscretisationCache};
+use crate::solver::kernel::Kernel;
+use crate::solver::modal::{ModalBasis, ModalCache};
 use crate::solver::rk4;
+
+/// How the exact solver (`solver = 1`) discretises a step; both are exact for held and ramping
+/// inputs and agree to rounding (≤ 1e-12 of each output's scale, tested).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExactMethod {
+    /// Closed-form steps of the modes of the classically damped chain (the default): a new step
+    /// size costs n modes' scalar functions (see [`crate::solver::modal`]).
+    Modal,
+    /// The matrix exponential of the augmented system (see [`crate::solver::exact`]): the
+    /// reference, and the method for a chain whose modal basis fails its check.
+    MatrixExponential,
+}
 
 /// Why a simulation call was refused. The simulation is unchanged after any error.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,6 +103,10 @@ pub struct Drivetrain {
     z: DVector<f64>,
     scratch: DVector<f64>,
     time: f64,
+    /// The modal basis, `None` where it fails its check (the matrix exponential is used then).
+    modal: Option<ModalBasis>,
+    method: ExactMethod,
+    modal_cache: ModalCache,
     cache: DiscretisationCache,
 }
 
@@ -110,6 +128,12 @@ impl Drivetrain {
         let system = StateSpace::new(&chain, params.beta)?;
         let rho = rk4::spectral_radius(&system, params.beta);
         let exact_limit = exact::max_step(&system);
+        let modal = ModalBasis::new(&system, params.beta, Kernel::detect());
+        let method = if modal.is_some() {
+            ExactMethod::Modal
+        } else {
+            ExactMethod::MatrixExponential
+        };
         let nx = system.states();
         let mut sim = Self {
             params,
@@ -120,6 +144,9 @@ impl Drivetrain {
             z: DVector::zeros(nx + 4),
             scratch: DVector::zeros(nx),
             time: 0.0,
+            modal,
+            method,
+            modal_cache: ModalCache::new(),
             cache: DiscretisationCache::new(),
         };
         sim.z[nx] = u[0];
@@ -240,8 +267,16 @@ impl Drivetrain {
                 if h > limit {
                     return Err(Error::StepTooLong { h, limit });
                 }
-                let d = self.cache.get(&self.system, h);
-                d.apply(&self.z, &mut self.scratch);
+                match (&self.modal, self.method) {
+                    (Some(basis), ExactMethod::Modal) => {
+                        let d = self.modal_cache.get(basis, h);
+                        basis.apply(d, self.z.as_slice(), self.scratch.as_mut_slice());
+                    }
+                    _ => {
+                        let d = self.cache.get(&self.system, h);
+                        d.apply(&self.z, &mut self.scratch);
+                    }
+                }
             }
             SolverKind::Rk4 => {
                 let limit = rk4::max_step(self.rho);
@@ -274,6 +309,41 @@ impl Drivetrain {
         self.z[nx + 1] = u_end[1];
         self.time += h;
         Ok(())
+    }
+
+    /// The exact solver's discretisation in use.
+    pub fn exact_method(&self) -> ExactMethod {
+        self.method
+    }
+
+    /// Choose the exact solver's discretisation; [`ExactMethod::Modal`] is refused (an
+    /// [`Error::State`] naming the reason) for a chain whose modal basis failed its check.
+    pub fn set_exact_method(&mut self, method: ExactMethod) -> Result<(), Error> {
+        if method == ExactMethod::Modal && self.modal.is_none() {
+            return Err(Error::State(
+                "exact method Modal: the modal basis of this chain failed its check (V^T M V = I, V^T K V diagonal)".into(),
+            ));
+        }
+        self.method = method;
+        Ok(())
+    }
+
+    /// The modal basis, `None` for a chain whose basis failed its check.
+    pub fn modal_basis(&self) -> Option<&ModalBasis> {
+        self.modal.as_ref()
+    }
+
+    /// The kernel the modal steps run on.
+    pub fn kernel(&self) -> Kernel {
+        self.modal.as_ref().map_or(Kernel::PORTABLE, |b| b.kernel())
+    }
+
+    /// Run the modal steps on `kernel` (results are bit-identical on every kernel; this is for
+    /// tests and benchmarks).
+    pub fn set_kernel(&mut self, kernel: Kernel) {
+        if let Some(basis) = self.modal.as_mut() {
+            basis.set_kernel(kernel);
+        }
     }
 
     /// Number of RK4 sub-steps a step of `h` takes.

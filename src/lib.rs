@@ -22,7 +22,7 @@ pub mod drivetrain;
 pub mod model;
 pub mod solver;
 
-pub use drivetrain::{Drivetrain, Error};
+pub use drivetrain::{Drivetrain, Error, ExactMethod};
 pub use model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
 pub use model::system::{Output, Outputs};
 pub mod fmi2;

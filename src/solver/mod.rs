@@ -1,8 +1,15 @@
 //! Time integration of the linear chain.
 //!
-//! - [`exact`]: the matrix exponential of the augmented system, exact for inputs held over a step
-//!   (zero-order hold) or ramping with given slopes (first-order hold), at any step size;
+//! - [`modal`]: the exact method's discretisation: the closed-form step of every mode of the
+//!   classically damped chain, for inputs held over a step (zero-order hold) or ramping with given
+//!   slopes (first-order hold), at any step size, a new one for n modes' scalar functions;
+//! - [`exact`]: the matrix exponential of the augmented system, the same exact step by another
+//!   route: the reference the tests compare with, and the fallback where the modal basis fails
+//!   its check;
+//! - [`kernel`]: the run-time choice of the compiled loops (portable or AVX2, bit-identical);
 //! - [`rk4`]: classical Runge–Kutta (the paper's method) with sub-steps inside its stability region.
 
 pub mod exact;
+pub mod kernel;
+pub mod modal;
 pub mod rk4;
