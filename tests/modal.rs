@@ -120,10 +120,10 @@ fn scales(history: &[[f64; 7]]) -> [f64; 7] {
 /// β ≤ 1e-3 s, by less than 1e-12.
 const ONE_STEP_TOLERANCE: f64 = 5e-12;
 
-/// The same at β = 1 s, where ‖S A S⁻¹‖ h reaches 1e6 at h = 1 ms and the exponential squares
-/// 20 times, each squaring doubling its rounding; the modal terms there match the 50-digit
+/// The same at β = 1 s, where ‖S A S⁻¹‖ h reaches 1e6–1e8 at h = 1–100 ms and the exponential squares
+/// 20–27 times, each squaring doubling its rounding (1e-10 of δ's scale seen at h = 10 ms); the modal terms there match the 50-digit
 /// reference to 2e-13 (`each_mode_matches_a_50_digit_exponential_of_its_augmented_system`).
-const HEAVY_DAMPING_TOLERANCE: f64 = 1e-10;
+const HEAVY_DAMPING_TOLERANCE: f64 = 1e-9;
 
 #[test]
 fn modal_steps_agree_with_the_matrix_exponential_for_every_model_damping_and_step() {
