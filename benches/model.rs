@@ -71,7 +71,13 @@ fn c_kernel_ns(steps: usize) -> Result<f64, String> {
         unsafe { lib.get(b"gearbox_bench_matvec16") }.map_err(|e| e.to_string())?;
     // A contraction (spectral radius < 1) so that x stays finite over any number of steps.
     let g: Vec<f64> = (0..256)
-        .map(|k| if k % 17 == 0 { 0.5 } else { 0.01 * ((k % 7) as f64 - 3.0) })
+        .map(|k| {
+            if k % 17 == 0 {
+                0.5
+            } else {
+                0.01 * ((k % 7) as f64 - 3.0)
+            }
+        })
         .collect();
     let mut x = [1.0f64; 16];
     unsafe { f(g.as_ptr(), x.as_mut_ptr(), (steps / 10) as _) };
@@ -144,7 +150,10 @@ fn main() {
     if run("expm") {
         let e = |p| sim(p, Kernel::PORTABLE, ExactMethod::MatrixExponential);
         let ns = ns_per_step(e(full), steps, |_| 1e-3);
-        println!("  {:<44} {ns:8.1}", "expm fixed h = 1 ms: full, matrix exponential");
+        println!(
+            "  {:<44} {ns:8.1}",
+            "expm fixed h = 1 ms: full, matrix exponential"
+        );
         let ns = ns_per_step(e(full), (steps / 1000).max(200), new_h);
         println!("  {:<44} {ns:8.1}", "expm a new h every step: full");
     }
@@ -156,7 +165,10 @@ fn main() {
         let s = Drivetrain::new(rk4).expect("valid parameters");
         let sub = s.rk4_substeps(1e-3);
         let ns = ns_per_step(s, (steps / 20).max(1000), |_| 1e-3);
-        println!("  {:<44} {ns:8.1}", format!("rk4: full, h = 1 ms ({sub} sub-steps)"));
+        println!(
+            "  {:<44} {ns:8.1}",
+            format!("rk4: full, h = 1 ms ({sub} sub-steps)")
+        );
     }
     if run("build") {
         println!(

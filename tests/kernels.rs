@@ -35,7 +35,9 @@ fn avx2_and_portable_kernels_agree_bit_for_bit() {
                 b.step(h).unwrap();
                 let (xa, xb) = (a.state(), b.state());
                 assert!(
-                    xa.iter().zip(xb.iter()).all(|(x, y)| x.to_bits() == y.to_bits()),
+                    xa.iter()
+                        .zip(xb.iter())
+                        .all(|(x, y)| x.to_bits() == y.to_bits()),
                     "{model:?}, β = {beta}: kernels differ at step {i}: {xa:?} vs {xb:?}"
                 );
             }

@@ -258,7 +258,11 @@ impl ModalBasis {
         let sigma: Vec<f64> = omega2.iter().map(|w2| 0.5 * beta * w2).collect();
 
         // The check: J-orthonormal and K-diagonal to BASIS_TOLERANCE.
-        let w_max2 = omega2.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        let w_max2 = omega2
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
         let vmv = vm.transpose() * mass * &vm;
         let vkv = vm.transpose() * stiffness * &vm;
         let ok = (0..n).all(|i| {
@@ -339,8 +343,12 @@ impl ModalBasis {
     pub fn apply(&self, step: &ModalStep, z: &[f64], out: &mut [f64]) {
         debug_assert_eq!(step.coef.len(), 8 * self.n);
         match self.n {
-            8 => self.kernel.run(|| apply_fixed::<8>(self, &step.coef, z, out)),
-            2 => self.kernel.run(|| apply_fixed::<2>(self, &step.coef, z, out)),
+            8 => self
+                .kernel
+                .run(|| apply_fixed::<8>(self, &step.coef, z, out)),
+            2 => self
+                .kernel
+                .run(|| apply_fixed::<2>(self, &step.coef, z, out)),
             _ => apply_any(self, &step.coef, z, out),
         }
     }
@@ -516,7 +524,13 @@ impl ModalCache {
 
 /// x(h) by the modal step for state `x`, inputs `u`, slopes `du`: a convenience for tests and
 /// tools (the running simulation uses a [`ModalCache`]).
-pub fn step(basis: &ModalBasis, x: &DVector<f64>, u: [f64; 2], du: [f64; 2], h: f64) -> DVector<f64> {
+pub fn step(
+    basis: &ModalBasis,
+    x: &DVector<f64>,
+    u: [f64; 2],
+    du: [f64; 2],
+    h: f64,
+) -> DVector<f64> {
     let nx = 2 * basis.n;
     let mut z = Vec::with_capacity(nx + 4);
     z.extend_from_slice(x.as_slice());
