@@ -120,10 +120,11 @@ fn main() {
         .into_iter()
         .flatten()
         .collect();
-    let run = |name: &str| case.as_deref().is_none_or(|c| name.starts_with(c));
+    // A case selects every line whose label contains it, e.g. "fixed" or "new h every step: full, avx2".
+    let run = |name: &str| case.as_deref().is_none_or(|c| name.contains(c));
 
     println!("model core, best of 5 rounds of {steps} steps, ns per step");
-    if run("c16") {
+    if run("c16: bare C") {
         match c_kernel_ns(steps) {
             Ok(ns) => println!("  {:<44} {ns:8.1}", "c16: bare C -O2 16x16 matrix-vector"),
             Err(e) => println!("  c16: bare C kernel skipped ({e})"),
@@ -133,15 +134,15 @@ fn main() {
         for (model, p) in [("full", full), ("two-mass", two)] {
             let label = |what: &str| format!("{what}: {model}, {}", k.name());
             let modal = |p| sim(p, *k, ExactMethod::Modal);
-            if run("fixed") {
+            if run(&label("fixed h = 1 ms")) {
                 let ns = ns_per_step(modal(p), steps, |_| 1e-3);
                 println!("  {:<44} {ns:8.1}", label("fixed h = 1 ms"));
             }
-            if run("four") {
+            if run(&label("four sizes in turn")) {
                 let ns = ns_per_step(modal(p), steps, |i| FOUR[i % 4]);
                 println!("  {:<44} {ns:8.1}", label("four sizes in turn"));
             }
-            if run("newh") {
+            if run(&label("new h every step")) {
                 let ns = ns_per_step(modal(p), steps, new_h);
                 println!("  {:<44} {ns:8.1}", label("a new h every step"));
             }

@@ -7,9 +7,11 @@
 //!   route: the reference the tests compare with, and the fallback where the modal basis fails
 //!   its check;
 //! - [`kernel`]: the run-time choice of the compiled loops (portable or AVX2, bit-identical);
+//! - [`trig`]: sin and cos in plain arithmetic for the modal coefficients;
 //! - [`rk4`]: classical Runge–Kutta (the paper's method) with sub-steps inside its stability region.
 
 pub mod exact;
 pub mod kernel;
 pub mod modal;
 pub mod rk4;
+pub mod trig;

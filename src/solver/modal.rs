@@ -33,6 +33,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::kernel::Kernel;
+use super::trig::sin_cos;
 use crate::model::system::StateSpace;
 
 /// Largest deviation of `VᵀMV` from I and of `VᵀKV` from diag(ω²) (relative to ω_max²) the
@@ -48,6 +49,8 @@ pub struct ModalBasis {
     omega: Vec<f64>,
     /// σ_i = β ω_i² / 2 [1/s], the decay rate ζ_i ω_i.
     sigma: Vec<f64>,
+    /// Each mode's constants.
+    modes: Vec<Mode>,
     /// V (n × n, column-major): q = V η; column 0 is e_0/√M_00.
     v: Vec<f64>,
     /// W = Vᵀ M (n × n, column-major): η = W q; W_i0 = 0 exactly for i ≥ 1.
@@ -97,55 +100,7 @@ impl ModeStep {
     /// - for ζ ≥ 2, from the two real roots: γ₀[0] = h (φ₁(λ_s h) − φ₁(λ_f h))/(λ_s − λ_f),
     ///   γ₁[0] = h² (φ₂(λ_s h) − φ₂(λ_f h))/(λ_s − λ_f), with λ_f = −(σ + μ).
     pub fn new(omega: f64, sigma: f64, h: f64) -> Self {
-        if omega == 0.0 {
-            return Self::double_integrator(h);
-        }
-        let w2 = omega * omega;
-        let d = (omega - sigma) * (omega + sigma);
-        let (e, s) = if d > 0.0 {
-            // under-damped
-            let nu = d.sqrt();
-            let decay = if sigma == 0.0 {
-                1.0
-            } else {
-                (-sigma * h).exp()
-            };
-            let (sn, cs) = (nu * h).sin_cos();
-            (decay * cs, decay * sn / nu)
-        } else {
-            // critically (μ = 0) or over-damped
-            let mu = (-d).sqrt();
-            let slow = -w2 / (sigma + mu);
-            let es = (slow * h).exp();
-            let q = if mu > 0.0 {
-                -(-2.0 * mu * h).exp_m1() / (2.0 * mu)
-            } else {
-                h
-            };
-            (es * (1.0 - mu * q), es * q)
-        };
-        let mut phi = [e + sigma * s, s, -w2 * s, e - sigma * s];
-        let (g0, g1) = if (omega + 2.0 * sigma) * h <= SERIES_BELOW {
-            hold_series(omega, sigma, h)
-        } else if sigma >= SPLIT_ZETA * omega {
-            // Heavily over-damped: two real modes. Φ11 and Φ22 from the roots (E ± σS cancels
-            // to the slow root's λ_s/λ_f), each hold term from accurate φ-functions.
-            let mu = (-d).sqrt();
-            let (slow, fast) = (-w2 / (sigma + mu), -(sigma + mu));
-            let (es, ef) = ((slow * h).exp(), (fast * h).exp());
-            phi[0] = (-fast * es + slow * ef) / (2.0 * mu);
-            phi[3] = (slow * es - fast * ef) / (2.0 * mu);
-            let g0 = h * (phi1(slow * h) - phi1(fast * h)) / (2.0 * mu);
-            (g0, h * h * (phi2(slow * h) - phi2(fast * h)) / (2.0 * mu))
-        } else {
-            let g0 = (1.0 - phi[0]) / w2;
-            (g0, (h - s - 2.0 * sigma * g0) / w2)
-        };
-        Self {
-            phi,
-            hold0: [g0, s],
-            hold1: [g1, g0],
-        }
+        Mode::new(omega, sigma).step(h)
     }
 
     /// η'' = f: Φ = [[1, h], [0, 1]], γ₀ = [h²/2, h], γ₁ = [h³/6, h²/2].
@@ -155,6 +110,124 @@ impl ModeStep {
             phi: [1.0, h, 0.0, 1.0],
             hold0: [h2, h],
             hold1: [h2 * h / 3.0, h2],
+        }
+    }
+}
+
+/// One mode's constants, computed once per parameter set so that a new step size costs no
+/// square root or division: see [`ModeStep::new`] for the forms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    omega: f64,
+    sigma: f64,
+    w2: f64,
+    inv_w2: f64,
+    kind: Kind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    /// ω = 0: the double integrator.
+    Rigid,
+    /// ν² = ω² − σ² > 0.
+    Under { nu: f64, inv_nu: f64 },
+    /// μ² = σ² − ω² ≥ 0, slow and fast roots; `split` for ζ ≥ [`SPLIT_ZETA`].
+    Over {
+        mu: f64,
+        inv_2mu: f64,
+        slow: f64,
+        fast: f64,
+        split: bool,
+    },
+}
+
+impl Mode {
+    /// The mode η'' + 2σ η' + ω² η = f with ω ≥ 0 [rad/s], σ ≥ 0 [1/s].
+    pub fn new(omega: f64, sigma: f64) -> Self {
+        let w2 = omega * omega;
+        let d = (omega - sigma) * (omega + sigma);
+        let kind = if omega == 0.0 {
+            Kind::Rigid
+        } else if d > 0.0 {
+            let nu = d.sqrt();
+            Kind::Under {
+                nu,
+                inv_nu: 1.0 / nu,
+            }
+        } else {
+            let mu = (-d).sqrt();
+            Kind::Over {
+                mu,
+                inv_2mu: if mu > 0.0 { 0.5 / mu } else { 0.0 },
+                slow: -w2 / (sigma + mu),
+                fast: -(sigma + mu),
+                split: sigma >= SPLIT_ZETA * omega,
+            }
+        };
+        Self {
+            omega,
+            sigma,
+            w2,
+            inv_w2: if omega == 0.0 { 0.0 } else { 1.0 / w2 },
+            kind,
+        }
+    }
+
+    /// The exact step over `h` [s] (see [`ModeStep::new`]).
+    #[inline]
+    pub fn step(&self, h: f64) -> ModeStep {
+        let (omega, sigma, w2, inv_w2) = (self.omega, self.sigma, self.w2, self.inv_w2);
+        let (e, s) = match self.kind {
+            Kind::Rigid => return ModeStep::double_integrator(h),
+            Kind::Under { nu, inv_nu } => {
+                let decay = if sigma == 0.0 {
+                    1.0
+                } else {
+                    (-sigma * h).exp()
+                };
+                let (sn, cs) = sin_cos(nu * h);
+                (decay * cs, decay * sn * inv_nu)
+            }
+            Kind::Over {
+                mu, inv_2mu, slow, ..
+            } => {
+                // critically (μ = 0) or over-damped
+                let es = (slow * h).exp();
+                let q = if mu > 0.0 {
+                    -(-2.0 * mu * h).exp_m1() * inv_2mu
+                } else {
+                    h
+                };
+                (es * (1.0 - mu * q), es * q)
+            }
+        };
+        let mut phi = [e + sigma * s, s, -w2 * s, e - sigma * s];
+        let (g0, g1) = match self.kind {
+            _ if (omega + 2.0 * sigma) * h <= SERIES_BELOW => hold_series(omega, sigma, h),
+            Kind::Over {
+                inv_2mu,
+                slow,
+                fast,
+                split: true,
+                ..
+            } => {
+                // Heavily over-damped: two real modes. Φ11 and Φ22 from the roots (E ± σS
+                // cancels to the slow root's λ_s/λ_f), each hold term from accurate φ-functions.
+                let (es, ef) = ((slow * h).exp(), (fast * h).exp());
+                phi[0] = (-fast * es + slow * ef) * inv_2mu;
+                phi[3] = (slow * es - fast * ef) * inv_2mu;
+                let g0 = h * (phi1(slow * h) - phi1(fast * h)) * inv_2mu;
+                (g0, h * h * (phi2(slow * h) - phi2(fast * h)) * inv_2mu)
+            }
+            _ => {
+                let g0 = (1.0 - phi[0]) * inv_w2;
+                (g0, (h - s - 2.0 * sigma * g0) * inv_w2)
+            }
+        };
+        ModeStep {
+            phi,
+            hold0: [g0, s],
+            hold1: [g1, g0],
         }
     }
 }
@@ -192,20 +265,40 @@ fn phi2(x: f64) -> f64 {
 /// ∫₀ʰ S and ∫₀ʰ∫₀ᵗ S of S(t) = Σ s_k t^k/k!, s_1 = 1, s_{k+2} = −2σ s_{k+1} − ω² s_k, from the
 /// terms t_k = s_k h^k / k!: γ₀[0] = Σ t_k h/(k+1), γ₁[0] = Σ t_k h²/((k+1)(k+2)).
 fn hold_series(omega: f64, sigma: f64, h: f64) -> (f64, f64) {
+    // 1/(k+1), 1/((k+1)(k+2)), 1/(k(k+1)) for k = 1 … SERIES_TERMS: no division in the loop.
+    const R1: [f64; SERIES_TERMS] = reciprocals(1, 0);
+    const R2: [f64; SERIES_TERMS] = reciprocals(1, 2);
+    const R0: [f64; SERIES_TERMS] = reciprocals(0, 1);
     let a = 2.0 * sigma * h;
     let b = omega * omega * h * h;
     let (mut t_prev, mut t) = (0.0, h); // t_0, t_1
     let (mut g0, mut g1) = (0.0, 0.0);
-    for k in 1..=SERIES_TERMS {
-        let kf = k as f64;
-        g0 += t * h / (kf + 1.0);
-        g1 += t * h * h / ((kf + 1.0) * (kf + 2.0));
-        // t_{k+1} = −a t_k/(k+1) − b t_{k−1}/(k (k+1))
-        let next = -a * t / (kf + 1.0) - b * t_prev / (kf * (kf + 1.0));
+    for k in 0..SERIES_TERMS {
+        g0 += t * R1[k];
+        g1 += t * R2[k];
+        // t_{k+1} = −a t_k/(k+1) − b t_{k−1}/(k (k+1)), k counted from 1
+        let next = -a * t * R1[k] - b * t_prev * R0[k];
         t_prev = t;
         t = next;
+        // |λ| h ≤ 0.5: once two successive terms are below 1e-18 of h, the rest is too.
+        if t.abs() <= 1e-18 * h && t_prev.abs() <= 1e-18 * h {
+            break;
+        }
     }
-    (g0, g1)
+    (g0 * h, g1 * h * h)
+}
+
+/// 1/((k + i)(k + j)) for k = 1 … SERIES_TERMS (a factor k + 0 of j = 0 counts as k).
+const fn reciprocals(i: usize, j: usize) -> [f64; SERIES_TERMS] {
+    let mut r = [0.0; SERIES_TERMS];
+    let mut k = 0;
+    while k < SERIES_TERMS {
+        let a = (k + 1 + i) as f64;
+        let b = if j == 0 { 1.0 } else { (k + 1 + j) as f64 };
+        r[k] = 1.0 / (a * b);
+        k += 1;
+    }
+    r
 }
 
 impl ModalBasis {
@@ -280,10 +373,16 @@ impl ModalBasis {
         if !(ok && finite) {
             return None;
         }
+        let modes = omega
+            .iter()
+            .zip(&sigma)
+            .map(|(&w, &s)| Mode::new(w, s))
+            .collect();
         Some(Self {
             n,
             omega,
             sigma,
+            modes,
             v: vm.as_slice().to_vec(),
             w: wm.as_slice().to_vec(),
             p: pm.as_slice().to_vec(),
@@ -327,15 +426,16 @@ impl ModalBasis {
     /// n each) for step `h`.
     fn discretise_into(&self, h: f64, coef: &mut [f64]) {
         let n = self.n;
-        for i in 0..n {
-            let m = ModeStep::new(self.omega[i], self.sigma[i], h);
-            let values = [
-                m.phi[0], m.phi[1], m.phi[2], m.phi[3], m.hold0[0], m.hold0[1], m.hold1[0],
-                m.hold1[1],
-            ];
-            for (k, value) in values.into_iter().enumerate() {
-                coef[k * n + i] = value;
-            }
+        for (i, mode) in self.modes.iter().enumerate() {
+            let m = mode.step(h);
+            coef[i] = m.phi[0];
+            coef[n + i] = m.phi[1];
+            coef[2 * n + i] = m.phi[2];
+            coef[3 * n + i] = m.phi[3];
+            coef[4 * n + i] = m.hold0[0];
+            coef[5 * n + i] = m.hold0[1];
+            coef[6 * n + i] = m.hold1[0];
+            coef[7 * n + i] = m.hold1[1];
         }
     }
 
