@@ -1,6 +1,8 @@
 //! A running drive-train simulation: parameters, assembled model, state and inputs.
 
+use std::cell::RefCell;
 use std::fmt;
+use std::sync::Arc;
 
 use nalgebra::DVector;
 
@@ -94,20 +96,69 @@ impl From<ParameterError> for Error {
 #[derive(Debug, Clone)]
 pub struct Drivetrain {
     params: Parameters,
+    /// Everything computed from the parameters alone, shared by clones and by simulations of
+    /// the same parameters on one thread (see [`assemble`]).
+    model: Arc<Assembled>,
+    method: ExactMethod,
+    /// z = [x, u, u̇]: the state followed by the inputs, the vector the exact step multiplies.
+    z: DVector<f64>,
+    scratch: DVector<f64>,
+    time: f64,
+    modal_cache: ModalCache,
+    cache: DiscretisationCache,
+}
+
+/// The model of one parameter set: chain, state space, step limits and modal basis.
+#[derive(Debug, Clone)]
+struct Assembled {
+    params: Parameters,
     chain: Chain,
     system: StateSpace,
     rho: f64,
     /// Longest step of the exact method [s] (see [`exact::max_step`]).
     exact_limit: f64,
-    /// z = [x, u, u̇]: the state followed by the inputs, the vector the exact step multiplies.
-    z: DVector<f64>,
-    scratch: DVector<f64>,
-    time: f64,
     /// The modal basis, `None` where it fails its check (the matrix exponential is used then).
     modal: Option<ModalBasis>,
-    method: ExactMethod,
-    modal_cache: ModalCache,
-    cache: DiscretisationCache,
+}
+
+impl Assembled {
+    fn new(params: &Parameters) -> Result<Self, Error> {
+        let chain = Chain::from_parameters(params);
+        let system = StateSpace::new(&chain, params.beta)?;
+        Ok(Self {
+            params: *params,
+            rho: rk4::spectral_radius(&system, params.beta),
+            exact_limit: exact::max_step(&system),
+            modal: ModalBasis::new(&system, params.beta, Kernel::detect()),
+            chain,
+            system,
+        })
+    }
+}
+
+thread_local! {
+    /// The last model assembled on this thread.
+    static LAST_ASSEMBLED: RefCell<Option<Arc<Assembled>>> = const { RefCell::new(None) };
+}
+
+/// The model of `params` (validated): the last one assembled on this thread when the
+/// parameters are the same (compared with `==`, so NaN never matches), else a new one. Assembly
+/// is deterministic, so sharing changes no result; it spares an importer (or a fuzzer) that
+/// instantiates, restores or initializes the same parameters over and over the eigenproblem
+/// and the matrices, some 15 µs each time.
+fn assemble(params: &Parameters) -> Result<Arc<Assembled>, Error> {
+    let hit = LAST_ASSEMBLED.with(|last| {
+        last.borrow()
+            .as_ref()
+            .filter(|a| a.params == *params)
+            .cloned()
+    });
+    if let Some(model) = hit {
+        return Ok(model);
+    }
+    let model = Arc::new(Assembled::new(params)?);
+    LAST_ASSEMBLED.with(|last| *last.borrow_mut() = Some(Arc::clone(&model)));
+    Ok(model)
 }
 
 impl Drivetrain {
@@ -124,28 +175,20 @@ impl Drivetrain {
         params.validate()?;
         check_input("Q1", u[0])?;
         check_input("Q2", u[1])?;
-        let chain = Chain::from_parameters(&params);
-        let system = StateSpace::new(&chain, params.beta)?;
-        let rho = rk4::spectral_radius(&system, params.beta);
-        let exact_limit = exact::max_step(&system);
-        let modal = ModalBasis::new(&system, params.beta, Kernel::detect());
-        let method = if modal.is_some() {
+        let model = assemble(&params)?;
+        let method = if model.modal.is_some() {
             ExactMethod::Modal
         } else {
             ExactMethod::MatrixExponential
         };
-        let nx = system.states();
+        let nx = model.system.states();
         let mut sim = Self {
             params,
-            chain,
-            system,
-            rho,
-            exact_limit,
+            model,
+            method,
             z: DVector::zeros(nx + 4),
             scratch: DVector::zeros(nx),
             time: 0.0,
-            modal,
-            method,
             modal_cache: ModalCache::new(),
             cache: DiscretisationCache::new(),
         };
@@ -161,10 +204,11 @@ impl Drivetrain {
     pub fn reset_state(&mut self, theta_rotor: f64) {
         let u = self.inputs();
         let load = if self.params.preload { u } else { [0.0, 0.0] };
-        let x = self
-            .system
-            .quasi_static_state(&load, theta_rotor, self.params.omega_rotor_start);
-        let nx = self.system.states();
+        let x =
+            self.model
+                .system
+                .quasi_static_state(&load, theta_rotor, self.params.omega_rotor_start);
+        let nx = self.model.system.states();
         self.z.rows_mut(0, nx).copy_from(&x);
     }
 
@@ -175,22 +219,22 @@ impl Drivetrain {
 
     /// The chain (inertias, springs, loads) in use.
     pub fn chain(&self) -> &Chain {
-        &self.chain
+        &self.model.chain
     }
 
     /// The state-space form in use.
     pub fn system(&self) -> &StateSpace {
-        &self.system
+        &self.model.system
     }
 
     /// Stage ratios.
     pub fn ratios(&self) -> &Ratios {
-        &self.chain.ratios
+        &self.model.chain.ratios
     }
 
     /// Natural frequencies (eq. 25) [Hz], ascending, rigid-body 0 first.
     pub fn natural_frequencies_hz(&self) -> &[f64] {
-        &self.system.natural_frequencies_hz
+        &self.model.system.natural_frequencies_hz
     }
 
     /// Simulated time [s].
@@ -205,12 +249,12 @@ impl Drivetrain {
 
     /// The state x = [q, q'] in rigid-relative coordinates.
     pub fn state(&self) -> DVector<f64> {
-        self.z.rows(0, self.system.states()).clone_owned()
+        self.z.rows(0, self.model.system.states()).clone_owned()
     }
 
     /// Replace the state; it must have 2n finite entries.
     pub fn set_state(&mut self, x: &[f64]) -> Result<(), Error> {
-        let nx = self.system.states();
+        let nx = self.model.system.states();
         if x.len() != nx {
             return Err(Error::State(format!("{} entries, expected {nx}", x.len())));
         }
@@ -223,13 +267,13 @@ impl Drivetrain {
 
     /// Present inputs (Q1, Q2) [N·m].
     pub fn inputs(&self) -> [f64; 2] {
-        let nx = self.system.states();
+        let nx = self.model.system.states();
         [self.z[nx], self.z[nx + 1]]
     }
 
     /// Present input slopes (dQ1/dt, dQ2/dt) [N·m/s].
     pub fn input_slopes(&self) -> [f64; 2] {
-        let nx = self.system.states();
+        let nx = self.model.system.states();
         [self.z[nx + 2], self.z[nx + 3]]
     }
 
@@ -237,7 +281,7 @@ impl Drivetrain {
     pub fn set_inputs(&mut self, q1: f64, q2: f64) -> Result<(), Error> {
         check_input("Q1", q1)?;
         check_input("Q2", q2)?;
-        let nx = self.system.states();
+        let nx = self.model.system.states();
         self.z[nx] = q1;
         self.z[nx + 1] = q2;
         Ok(())
@@ -248,7 +292,7 @@ impl Drivetrain {
     pub fn set_input_slopes(&mut self, dq1: f64, dq2: f64) -> Result<(), Error> {
         check_input("der(Q1)", dq1)?;
         check_input("der(Q2)", dq2)?;
-        let nx = self.system.states();
+        let nx = self.model.system.states();
         self.z[nx + 2] = dq1;
         self.z[nx + 3] = dq2;
         Ok(())
@@ -260,26 +304,26 @@ impl Drivetrain {
         if !(h.is_finite() && h > 0.0) {
             return Err(Error::StepSize(h));
         }
-        let nx = self.system.states();
+        let nx = self.model.system.states();
         match self.params.solver {
             SolverKind::Exact => {
-                let limit = self.exact_limit;
+                let limit = self.model.exact_limit;
                 if h > limit {
                     return Err(Error::StepTooLong { h, limit });
                 }
-                match (&self.modal, self.method) {
+                match (&self.model.modal, self.method) {
                     (Some(basis), ExactMethod::Modal) => {
                         let d = self.modal_cache.get(basis, h);
                         basis.apply(d, self.z.as_slice(), self.scratch.as_mut_slice());
                     }
                     _ => {
-                        let d = self.cache.get(&self.system, h);
+                        let d = self.cache.get(&self.model.system, h);
                         d.apply(&self.z, &mut self.scratch);
                     }
                 }
             }
             SolverKind::Rk4 => {
-                let limit = rk4::max_step(self.rho);
+                let limit = rk4::max_step(self.model.rho);
                 if h > limit {
                     return Err(Error::StepTooLong { h, limit });
                 }
@@ -287,12 +331,12 @@ impl Drivetrain {
                 let du = self.input_slopes();
                 self.scratch.copy_from(&self.z.rows(0, nx));
                 rk4::step(
-                    &self.system,
+                    &self.model.system,
                     &mut self.scratch,
                     &u,
                     &du,
                     h,
-                    rk4::substeps(self.rho, h),
+                    rk4::substeps(self.model.rho, h),
                 );
             }
         }
@@ -319,7 +363,7 @@ impl Drivetrain {
     /// Choose the exact solver's discretisation; [`ExactMethod::Modal`] is refused (an
     /// [`Error::State`] naming the reason) for a chain whose modal basis failed its check.
     pub fn set_exact_method(&mut self, method: ExactMethod) -> Result<(), Error> {
-        if method == ExactMethod::Modal && self.modal.is_none() {
+        if method == ExactMethod::Modal && self.model.modal.is_none() {
             return Err(Error::State(
                 "exact method Modal: the modal basis of this chain failed its check (V^T M V = I, V^T K V diagonal)".into(),
             ));
@@ -330,44 +374,52 @@ impl Drivetrain {
 
     /// The modal basis, `None` for a chain whose basis failed its check.
     pub fn modal_basis(&self) -> Option<&ModalBasis> {
-        self.modal.as_ref()
+        self.model.modal.as_ref()
     }
 
     /// The kernel the modal steps run on.
     pub fn kernel(&self) -> Kernel {
-        self.modal.as_ref().map_or(Kernel::PORTABLE, |b| b.kernel())
+        self.model
+            .modal
+            .as_ref()
+            .map_or(Kernel::PORTABLE, |b| b.kernel())
     }
 
     /// Run the modal steps on `kernel` (results are bit-identical on every kernel; this is for
     /// tests and benchmarks).
     pub fn set_kernel(&mut self, kernel: Kernel) {
-        if let Some(basis) = self.modal.as_mut() {
-            basis.set_kernel(kernel);
+        if self.kernel() != kernel {
+            if let Some(basis) = Arc::make_mut(&mut self.model).modal.as_mut() {
+                basis.set_kernel(kernel);
+            }
         }
     }
 
     /// Number of RK4 sub-steps a step of `h` takes.
     pub fn rk4_substeps(&self, h: f64) -> usize {
-        rk4::substeps(self.rho, h)
+        rk4::substeps(self.model.rho, h)
     }
 
     /// All outputs now.
     pub fn outputs(&self) -> Outputs {
-        let nx = self.system.states();
-        self.system
+        let nx = self.model.system.states();
+        self.model
+            .system
             .outputs(&self.z.as_slice()[..nx], &self.inputs())
     }
 
     /// One output now.
     pub fn output(&self, which: Output) -> f64 {
-        let nx = self.system.states();
-        self.system
+        let nx = self.model.system.states();
+        self.model
+            .system
             .output(which, &self.z.as_slice()[..nx], &self.inputs())
     }
 
     /// Exact first time derivative of an output now, given the input slopes.
     pub fn output_rate(&self, which: Output) -> f64 {
-        self.system
+        self.model
+            .system
             .output_rate(which, &self.state(), &self.inputs(), &self.input_slopes())
     }
 
@@ -378,7 +430,7 @@ impl Drivetrain {
 
     /// Kinetic plus elastic energy [J].
     pub fn energy(&self) -> f64 {
-        self.system.energy(&self.state())
+        self.model.system.energy(&self.state())
     }
 }
 
