@@ -142,9 +142,12 @@ api! {
     get_string_status = fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status;
 }
 
-/// The GUID the importer must pass (the one in modelDescription.xml).
+/// The GUID the importer must pass (the one in modelDescription.xml). Hashed from the
+/// variable table once per process: it was a quarter of a fuzz execution's instructions.
 pub fn guid() -> CString {
-    CString::new(fmi_layer::guid::<gearbox::fmi2::GearboxFmu>()).unwrap()
+    static GUID: std::sync::OnceLock<CString> = std::sync::OnceLock::new();
+    GUID.get_or_init(|| CString::new(fmi_layer::guid::<gearbox::fmi2::GearboxFmu>()).unwrap())
+        .clone()
 }
 
 // ---- the recording logger ----------------------------------------------------------------

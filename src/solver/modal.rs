@@ -426,16 +426,14 @@ impl ModalBasis {
     /// n each) for step `h`.
     fn discretise_into(&self, h: f64, coef: &mut [f64]) {
         let n = self.n;
-        for (i, mode) in self.modes.iter().enumerate() {
+        let mut cols = coef[..8 * n].chunks_exact_mut(n);
+        let mut next = || cols.next().expect("8 columns of n");
+        let (c11, c12, c21, c22) = (next(), next(), next(), next());
+        let (g0q, g0v, g1q, g1v) = (next(), next(), next(), next());
+        for (i, mode) in self.modes.iter().enumerate().take(n) {
             let m = mode.step(h);
-            coef[i] = m.phi[0];
-            coef[n + i] = m.phi[1];
-            coef[2 * n + i] = m.phi[2];
-            coef[3 * n + i] = m.phi[3];
-            coef[4 * n + i] = m.hold0[0];
-            coef[5 * n + i] = m.hold0[1];
-            coef[6 * n + i] = m.hold1[0];
-            coef[7 * n + i] = m.hold1[1];
+            (c11[i], c12[i], c21[i], c22[i]) = (m.phi[0], m.phi[1], m.phi[2], m.phi[3]);
+            (g0q[i], g0v[i], g1q[i], g1v[i]) = (m.hold0[0], m.hold0[1], m.hold1[0], m.hold1[1]);
         }
     }
 

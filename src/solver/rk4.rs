@@ -43,7 +43,9 @@ pub fn substeps(rho: f64, h: f64) -> usize {
     }
 }
 
-/// Advance `x` by `h` with `substeps` RK4 steps, for inputs u(τ) = u + u̇ τ.
+/// Advance `x` by `h` with `substeps` RK4 steps, for inputs u(τ) = u + u̇ τ. The stages work in
+/// four scratch vectors allocated once per call, not per sub-step (a long step takes up to
+/// [`MAX_SUBSTEPS`]).
 pub fn step(
     system: &StateSpace,
     x: &mut DVector<f64>,
@@ -52,14 +54,46 @@ pub fn step(
     h: f64,
     substeps: usize,
 ) {
+    let nx = x.len();
     let hs = h / substeps as f64;
     let input = |tau: f64| [u[0] + du[0] * tau, u[1] + du[1] * tau];
+    let (a, b) = (system.a.as_slice(), system.b.as_slice());
+    let x = x.as_mut_slice();
+    let mut k = [vec![0.0; nx], vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]];
+    let mut y = vec![0.0; nx];
     for i in 0..substeps {
         let t0 = i as f64 * hs;
-        let k1 = system.derivative(x, &input(t0));
-        let k2 = system.derivative(&(&*x + &k1 * (hs / 2.0)), &input(t0 + hs / 2.0));
-        let k3 = system.derivative(&(&*x + &k2 * (hs / 2.0)), &input(t0 + hs / 2.0));
-        let k4 = system.derivative(&(&*x + &k3 * hs), &input(t0 + hs));
-        *x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (hs / 6.0);
+        derivative(a, b, x, &input(t0), &mut k[0]);
+        for (yj, (xj, kj)) in y.iter_mut().zip(x.iter().zip(&k[0])) {
+            *yj = xj + kj * (hs / 2.0);
+        }
+        derivative(a, b, &y, &input(t0 + hs / 2.0), &mut k[1]);
+        for (yj, (xj, kj)) in y.iter_mut().zip(x.iter().zip(&k[1])) {
+            *yj = xj + kj * (hs / 2.0);
+        }
+        derivative(a, b, &y, &input(t0 + hs / 2.0), &mut k[2]);
+        for (yj, (xj, kj)) in y.iter_mut().zip(x.iter().zip(&k[2])) {
+            *yj = xj + kj * hs;
+        }
+        derivative(a, b, &y, &input(t0 + hs), &mut k[3]);
+        for j in 0..nx {
+            x[j] += (k[0][j] + k[1][j] * 2.0 + k[2][j] * 2.0 + k[3][j]) * (hs / 6.0);
+        }
+    }
+}
+
+/// out = A y + B u for column-major A (nx × nx) and B (nx × 2), summed in column order.
+fn derivative(a: &[f64], b: &[f64], y: &[f64], u: &[f64; 2], out: &mut [f64]) {
+    let nx = y.len();
+    out.fill(0.0);
+    for (col, &yj) in a.chunks_exact(nx).zip(y) {
+        for (o, &aij) in out.iter_mut().zip(col) {
+            *o += aij * yj;
+        }
+    }
+    for (col, &uk) in b.chunks_exact(nx).zip(u) {
+        for (o, &bik) in out.iter_mut().zip(col) {
+            *o += bik * uk;
+        }
     }
 }
