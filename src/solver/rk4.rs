@@ -2,6 +2,7 @@
 
 use nalgebra::DVector;
 
+use super::kernel::Kernel;
 use crate::model::system::StateSpace;
 
 /// Largest |λ h| per sub-step: inside RK4's stability region in every direction of the left
@@ -44,8 +45,8 @@ pub fn substeps(rho: f64, h: f64) -> usize {
 }
 
 /// Advance `x` by `h` with `substeps` RK4 steps, for inputs u(τ) = u + u̇ τ. The stages work in
-/// four scratch vectors allocated once per call, not per sub-step (a long step takes up to
-/// [`MAX_SUBSTEPS`]).
+/// scratch arrays, not per-sub-step allocations (a long step takes up to [`MAX_SUBSTEPS`]), on
+/// the widest [`Kernel`] (bit-identical on each).
 pub fn step(
     system: &StateSpace,
     x: &mut DVector<f64>,
@@ -54,46 +55,75 @@ pub fn step(
     h: f64,
     substeps: usize,
 ) {
-    let nx = x.len();
-    let hs = h / substeps as f64;
+    let (a, b, x) = (system.a.as_slice(), system.b.as_slice(), x.as_mut_slice());
+    let kernel = Kernel::detect();
+    match x.len() {
+        16 => kernel.run(|| step_fixed::<16>(a, b, x, u, du, h, substeps)),
+        4 => kernel.run(|| step_fixed::<4>(a, b, x, u, du, h, substeps)),
+        _ => step_any(system, x, u, du, h, substeps),
+    }
+}
+
+/// The same for any number of states (no model of this crate has another).
+fn step_any(system: &StateSpace, x: &mut [f64], u: &[f64; 2], du: &[f64; 2], h: f64, m: usize) {
+    let hs = h / m as f64;
     let input = |tau: f64| [u[0] + du[0] * tau, u[1] + du[1] * tau];
-    let (a, b) = (system.a.as_slice(), system.b.as_slice());
-    let x = x.as_mut_slice();
-    let mut k = [vec![0.0; nx], vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]];
-    let mut y = vec![0.0; nx];
-    for i in 0..substeps {
+    for i in 0..m {
         let t0 = i as f64 * hs;
-        derivative(a, b, x, &input(t0), &mut k[0]);
-        for (yj, (xj, kj)) in y.iter_mut().zip(x.iter().zip(&k[0])) {
-            *yj = xj + kj * (hs / 2.0);
-        }
-        derivative(a, b, &y, &input(t0 + hs / 2.0), &mut k[1]);
-        for (yj, (xj, kj)) in y.iter_mut().zip(x.iter().zip(&k[1])) {
-            *yj = xj + kj * (hs / 2.0);
-        }
-        derivative(a, b, &y, &input(t0 + hs / 2.0), &mut k[2]);
-        for (yj, (xj, kj)) in y.iter_mut().zip(x.iter().zip(&k[2])) {
-            *yj = xj + kj * hs;
-        }
-        derivative(a, b, &y, &input(t0 + hs), &mut k[3]);
-        for j in 0..nx {
-            x[j] += (k[0][j] + k[1][j] * 2.0 + k[2][j] * 2.0 + k[3][j]) * (hs / 6.0);
+        let xv = DVector::from_column_slice(x);
+        let k1 = system.derivative(&xv, &input(t0));
+        let k2 = system.derivative(&(&xv + &k1 * (hs / 2.0)), &input(t0 + hs / 2.0));
+        let k3 = system.derivative(&(&xv + &k2 * (hs / 2.0)), &input(t0 + hs / 2.0));
+        let k4 = system.derivative(&(&xv + &k3 * hs), &input(t0 + hs));
+        let dx = (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (hs / 6.0);
+        for (xj, d) in x.iter_mut().zip(dx.iter()) {
+            *xj += d;
         }
     }
 }
 
-/// out = A y + B u for column-major A (nx × nx) and B (nx × 2), summed in column order.
-fn derivative(a: &[f64], b: &[f64], y: &[f64], u: &[f64; 2], out: &mut [f64]) {
-    let nx = y.len();
-    out.fill(0.0);
-    for (col, &yj) in a.chunks_exact(nx).zip(y) {
-        for (o, &aij) in out.iter_mut().zip(col) {
-            *o += aij * yj;
+/// The sub-steps for N states, loops of fixed length.
+#[inline(always)]
+fn step_fixed<const N: usize>(
+    a: &[f64],
+    b: &[f64],
+    x: &mut [f64],
+    u: &[f64; 2],
+    du: &[f64; 2],
+    h: f64,
+    substeps: usize,
+) {
+    let hs = h / substeps as f64;
+    let input = |tau: f64| [u[0] + du[0] * tau, u[1] + du[1] * tau];
+    let x: &mut [f64; N] = x.try_into().expect("N states");
+    let a: &[f64] = &a[..N * N];
+    let b: &[f64] = &b[..2 * N];
+    let derivative = |y: &[f64; N], u: [f64; 2]| -> [f64; N] {
+        // out = A y + B u for column-major A and B, summed in column order
+        let mut out = [0.0; N];
+        for (col, &yj) in a.chunks_exact(N).zip(y) {
+            for (o, &aij) in out.iter_mut().zip(col) {
+                *o += aij * yj;
+            }
         }
-    }
-    for (col, &uk) in b.chunks_exact(nx).zip(u) {
-        for (o, &bik) in out.iter_mut().zip(col) {
-            *o += bik * uk;
+        for (col, &uk) in b.chunks_exact(N).zip(&u) {
+            for (o, &bik) in out.iter_mut().zip(col) {
+                *o += bik * uk;
+            }
+        }
+        out
+    };
+    let axpy = |x: &[f64; N], k: &[f64; N], c: f64| -> [f64; N] {
+        std::array::from_fn(|j| x[j] + k[j] * c)
+    };
+    for i in 0..substeps {
+        let t0 = i as f64 * hs;
+        let k1 = derivative(x, input(t0));
+        let k2 = derivative(&axpy(x, &k1, hs / 2.0), input(t0 + hs / 2.0));
+        let k3 = derivative(&axpy(x, &k2, hs / 2.0), input(t0 + hs / 2.0));
+        let k4 = derivative(&axpy(x, &k3, hs), input(t0 + hs));
+        for j in 0..N {
+            x[j] += (k1[j] + k2[j] * 2.0 + k3[j] * 2.0 + k4[j]) * (hs / 6.0);
         }
     }
 }
