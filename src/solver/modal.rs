@@ -30,6 +30,9 @@
 //! `None`: `VᵀMV ≠ I` or `VᵀKV` not diagonal to 1e-10, which only a mass matrix near the limit of
 //! double precision produces).
 
+// Index loops: the indices are those of the equations, and they fix the order of every sum.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{DMatrix, DVector};
 
 use super::kernel::Kernel;
@@ -314,7 +317,7 @@ impl ModalBasis {
         let mass = &system.mass;
         let stiffness = &system.stiffness;
         let m00 = mass[(0, 0)];
-        if !(m00 > 0.0) {
+        if m00.is_nan() || m00 <= 0.0 {
             return None;
         }
         let mut vm = DMatrix::zeros(n, n);

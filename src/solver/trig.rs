@@ -6,6 +6,10 @@
 //! each on glibc; this one is some 50, inlines, and gives the same bits on every platform (no FMA,
 //! no table). Beyond |x| ≈ 1.6e6 rad, where the three-part reduction ends, it defers to libm.
 
+// The constants as fdlibm/musl publish them (more digits than a double holds; each rounds to
+// the intended double).
+#![allow(clippy::excessive_precision)]
+
 /// π/2 in three parts of 33 bits and their tails (musl `__rem_pio2`).
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
 const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
@@ -13,8 +17,8 @@ const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
 const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
 const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
 const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
-/// 2/π.
-const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-01;
+/// 2/π (musl's `invpio2`, the same double).
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 /// 1.5 · 2⁵²: adding and subtracting it rounds to an integer.
 const TO_INT: f64 = 6_755_399_441_055_744.0;
 /// |x| below which the medium reduction applies (2²⁰ π/2).
@@ -27,7 +31,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if ax <= std::f64::consts::FRAC_PI_4 {
         return (sin_kernel(x, 0.0), cos_kernel(x, 0.0));
     }
-    if !(ax < MEDIUM_LIMIT) {
+    if ax.is_nan() || ax >= MEDIUM_LIMIT {
         return x.sin_cos();
     }
     let (n, y0, y1) = reduce(x);
