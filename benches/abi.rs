@@ -1,6 +1,7 @@
 //! Cost of the FMI layer: ns per `fmi2DoStep` + `fmi2GetReal` of all 7 outputs through the C ABI
 //! of the built FMU's shared library (loaded with `libloading`), beside the model core's bare
-//! `Drivetrain::step` (+ outputs) in the same run. Prints figures; asserts nothing about time.
+//! `Drivetrain::step` (+ outputs) in the same run, and `fmi2DoStep` alone at a fixed h, four
+//! sizes in turn and a new h every step. Prints figures; asserts nothing about time.
 //!
 //! `cargo bench --bench abi` (build the FMU first: `cargo run --release -p fmu-build`; without it
 //! the bench loads `target/release/libgearbox.so`).
@@ -233,5 +234,30 @@ fn main() {
             "",
             (fmi_ns - core_each) / core_each * 100.0
         );
+    }
+    // fmi2DoStep alone as masters call it: one size, four in turn, a new one every step.
+    let n: usize = std::env::var("ABI_BENCH_STEPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(200_000);
+    println!("fmi2DoStep alone, full model (ns per call)");
+    let four = [1e-3, 2e-3, 5e-4, 1.5e-3];
+    let sizes: [(&str, &dyn Fn(usize) -> f64); 3] = [
+        ("fixed h = 1 ms", &|_| 1e-3),
+        ("four sizes in turn", &|i| four[i % 4]),
+        ("a new h every step", &|i| {
+            1e-3 * (0.5 + (i as f64 * 0.618_033_988_749_895).fract())
+        }),
+    ];
+    for (label, h) in sizes {
+        let fmu = Fmu::new(&l, 2);
+        let mut t = 0.0;
+        let ns = time(n, |i| unsafe {
+            let hi = h(i);
+            let s = (fmu.do_step)(fmu.c, t, hi, 1);
+            debug_assert_eq!(s, 0);
+            t += hi;
+        });
+        println!("  {label:<32} {ns:>10.1}");
     }
 }
