@@ -34,13 +34,24 @@ fn ns_per_step(mut sim: Drivetrain, steps: usize, h: impl Fn(usize) -> f64) -> f
     best
 }
 
-fn us_to_build(params: Parameters, h: f64) -> f64 {
+/// µs to build a simulation and take its first step: `fresh` gives every build its own
+/// parameters (β differs by 1e-12 s), so each assembles the model; otherwise the builds reuse
+/// the model last assembled on the thread.
+fn us_to_build(params: Parameters, h: f64, fresh: bool) -> f64 {
     let reps = 200;
     let mut best = f64::INFINITY;
-    for _ in 0..5 {
+    for r in 0..5 {
         let start = Instant::now();
-        for _ in 0..reps {
-            let mut sim = Drivetrain::new(black_box(params)).expect("valid parameters");
+        for i in 0..reps {
+            let p = if fresh {
+                Parameters {
+                    beta: params.beta + 1e-12 * (r * reps + i + 1) as f64,
+                    ..params
+                }
+            } else {
+                params
+            };
+            let mut sim = Drivetrain::new(black_box(p)).expect("valid parameters");
             sim.step(h).expect("first step discretises");
             black_box(sim.natural_frequencies_hz());
         }
@@ -172,13 +183,12 @@ fn main() {
         );
     }
     if run("build") {
-        println!(
-            "  build full model + first step (h = 1 ms): {:8.1} us",
-            us_to_build(full, 1e-3)
-        );
-        println!(
-            "  build two-mass model + first step       : {:8.1} us",
-            us_to_build(two, 1e-3)
-        );
+        for (name, p) in [("full", full), ("two-mass", two)] {
+            println!(
+                "  build {name} + first step (h = 1 ms): {:8.1} us assembling, {:8.2} us reusing the thread's model",
+                us_to_build(p, 1e-3, true),
+                us_to_build(p, 1e-3, false)
+            );
+        }
     }
 }

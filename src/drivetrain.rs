@@ -125,6 +125,7 @@ impl Assembled {
     fn new(params: &Parameters) -> Result<Self, Error> {
         let chain = Chain::from_parameters(params);
         let system = StateSpace::new(&chain, params.beta)?;
+        check_output_bounds(&system)?;
         Ok(Self {
             params: *params,
             rho: rk4::spectral_radius(&system, params.beta),
@@ -134,6 +135,52 @@ impl Assembled {
             system,
         })
     }
+}
+
+/// Interface names of the outputs, in [`Output::ALL`] order.
+const OUTPUT_NAMES: [&str; 7] = [
+    "delta",
+    "delta_sync",
+    "delta_vib",
+    "M",
+    "alpha_sun",
+    "omega_rotor",
+    "omega_gen",
+];
+
+/// Every output and its first derivative stays finite for all states within [`STATE_LIMIT`]
+/// and inputs and slopes within [`INPUT_LIMIT`]: the bound Σ|C_rj| STATE_LIMIT +
+/// Σ|D_rk| INPUT_LIMIT (and the same of C A, C B + D for the derivative) must be finite. Parameters
+/// valid one by one can break it (a stiffness of 1e-300 N.m/rad makes the quasi-static
+/// deflection per N.m 1e300 rad, so δ_sync overflows under any sizable torque: a fuzz finding);
+/// that is a parameter error naming the output.
+fn check_output_bounds(system: &StateSpace) -> Result<(), Error> {
+    let (c, d, a, b) = (&system.c, &system.d, &system.a, &system.b);
+    let ca = c * a;
+    let cb = c * b;
+    let row_sum =
+        |m: &nalgebra::DMatrix<f64>, r: usize| m.row(r).iter().map(|v| v.abs()).sum::<f64>();
+    let mut bounds = [0.0f64; 7];
+    for (r, bound) in bounds.iter_mut().enumerate() {
+        let value = row_sum(c, r) * STATE_LIMIT + row_sum(d, r) * INPUT_LIMIT;
+        let rate = row_sum(&ca, r) * STATE_LIMIT + (row_sum(&cb, r) + row_sum(d, r)) * INPUT_LIMIT;
+        *bound = value.max(rate);
+    }
+    // δ_vib = δ − δ_sync
+    bounds[Output::DeltaVib as usize] =
+        bounds[Output::Delta as usize] + bounds[Output::DeltaSync as usize];
+    for (r, bound) in bounds.iter().enumerate() {
+        if !(bound.is_finite() && *bound < 1e300) {
+            return Err(Error::Parameter(ParameterError::new(
+                OUTPUT_NAMES[r],
+                format!("{bound:e}"),
+                format!(
+                    "could overflow: for states within {STATE_LIMIT:e} and inputs within {INPUT_LIMIT:e} N.m the output or its derivative reaches {bound:e}; some stiffness or inertia is too extreme"
+                ),
+            )));
+        }
+    }
+    Ok(())
 }
 
 thread_local! {

@@ -132,6 +132,8 @@ pub struct Mode {
 enum Kind {
     /// ω = 0: the double integrator.
     Rigid,
+    /// σ = 0 < ω: sin and cos of the half angle carry 1 − cos without cancellation.
+    Undamped { inv_omega: f64 },
     /// ν² = ω² − σ² > 0.
     Under { nu: f64, inv_nu: f64 },
     /// μ² = σ² − ω² ≥ 0, slow and fast roots; `split` for ζ ≥ [`SPLIT_ZETA`].
@@ -151,6 +153,10 @@ impl Mode {
         let d = (omega - sigma) * (omega + sigma);
         let kind = if omega == 0.0 {
             Kind::Rigid
+        } else if sigma == 0.0 {
+            Kind::Undamped {
+                inv_omega: 1.0 / omega,
+            }
         } else if d > 0.0 {
             let nu = d.sqrt();
             Kind::Under {
@@ -177,11 +183,12 @@ impl Mode {
     }
 
     /// The exact step over `h` [s] (see [`ModeStep::new`]).
-    #[inline]
+    #[inline(always)]
     pub fn step(&self, h: f64) -> ModeStep {
         let (omega, sigma, w2, inv_w2) = (self.omega, self.sigma, self.w2, self.inv_w2);
         let (e, s) = match self.kind {
             Kind::Rigid => return ModeStep::double_integrator(h),
+            Kind::Undamped { inv_omega } => return undamped(omega, inv_omega, inv_w2, h),
             Kind::Under { nu, inv_nu } => {
                 let decay = if sigma == 0.0 {
                     1.0
@@ -232,6 +239,49 @@ impl Mode {
             hold0: [g0, s],
             hold1: [g1, g0],
         }
+    }
+}
+
+/// The undamped mode over h, x = ω h: with (s, c) = (sin, cos)(x/2), sin x = 2sc and
+/// 1 − cos x = 2s², so Φ = [[cos x, sin(x)/ω], [−ω sin x, cos x]], γ₀ = [2s²/ω², sin(x)/ω],
+/// γ₁ = [(x − sin x)/ω³, γ₀[0]], with x − sin x from its series below x = 0.5 (where it
+/// cancels). No branch depends on the step but that one, and the only function is one sin_cos.
+#[inline(always)]
+fn undamped(omega: f64, inv_omega: f64, inv_w2: f64, h: f64) -> ModeStep {
+    let x = omega * h;
+    let (s, c) = sin_cos(0.5 * x);
+    let sin_x = 2.0 * s * c;
+    let one_minus_cos = 2.0 * s * s;
+    let cos_x = 1.0 - one_minus_cos;
+    let sv = sin_x * inv_omega;
+    let g0 = one_minus_cos * inv_w2;
+    let x_minus_sin = if x < 0.5 {
+        // Σ_{k≥1} (−1)^{k+1} x^{2k+1}/(2k+1)!, nine terms: 0.25⁸ · 6/19! < 1e-21 of the first
+        const C: [f64; 9] = [
+            1.0 / 6.0,
+            -1.0 / 120.0,
+            1.0 / 5040.0,
+            -1.0 / 362_880.0,
+            1.0 / 39_916_800.0,
+            -1.0 / 6_227_020_800.0,
+            1.0 / 1_307_674_368_000.0,
+            -1.0 / 355_687_428_096_000.0,
+            1.0 / 121_645_100_408_832_000.0,
+        ];
+        let z = x * x;
+        let mut p = C[8];
+        for &ck in C[..8].iter().rev() {
+            p = ck + z * p;
+        }
+        x * z * p
+    } else {
+        x - sin_x
+    };
+    let g1 = x_minus_sin * inv_omega * inv_w2;
+    ModeStep {
+        phi: [cos_x, sv, -omega * sin_x, cos_x],
+        hold0: [g0, sv],
+        hold1: [g1, g0],
     }
 }
 

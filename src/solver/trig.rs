@@ -25,7 +25,7 @@ const TO_INT: f64 = 6_755_399_441_055_744.0;
 const MEDIUM_LIMIT: f64 = 1_647_099.3;
 
 /// (sin x, cos x).
-#[inline]
+#[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
     if ax <= std::f64::consts::FRAC_PI_4 {
@@ -45,7 +45,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// x = n π/2 + y0 + y1, |y0 + y1| ≤ π/4 (about), for |x| < [`MEDIUM_LIMIT`].
-#[inline]
+#[inline(always)]
 fn reduce(x: f64) -> (i64, f64, f64) {
     let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i64;
     let f = x * INV_PIO2 + TO_INT - TO_INT;
@@ -75,7 +75,7 @@ fn reduce(x: f64) -> (i64, f64, f64) {
 }
 
 /// sin(x + y) on [−π/4, π/4], y the tail of x (musl `__sin`).
-#[inline]
+#[inline(always)]
 fn sin_kernel(x: f64, y: f64) -> f64 {
     const S1: f64 = -1.666_666_666_666_663_243_48e-01;
     const S2: f64 = 8.333_333_333_322_489_461_24e-03;
@@ -91,7 +91,7 @@ fn sin_kernel(x: f64, y: f64) -> f64 {
 }
 
 /// cos(x + y) on [−π/4, π/4], y the tail of x (musl `__cos`).
-#[inline]
+#[inline(always)]
 fn cos_kernel(x: f64, y: f64) -> f64 {
     const C1: f64 = 4.166_666_666_666_660_190_37e-02;
     const C2: f64 = -1.388_888_888_887_410_957_49e-03;
