@@ -159,13 +159,12 @@ fn main() {
             }
         }
     }
-    if run("expm") {
-        let e = |p| sim(p, Kernel::PORTABLE, ExactMethod::MatrixExponential);
+    let e = |p| sim(p, Kernel::PORTABLE, ExactMethod::MatrixExponential);
+    if run("expm fixed h = 1 ms: full") {
         let ns = ns_per_step(e(full), steps, |_| 1e-3);
-        println!(
-            "  {:<44} {ns:8.1}",
-            "expm fixed h = 1 ms: full, matrix exponential"
-        );
+        println!("  {:<44} {ns:8.1}", "expm fixed h = 1 ms: full");
+    }
+    if run("expm a new h every step: full") {
         let ns = ns_per_step(e(full), (steps / 1000).max(200), new_h);
         println!("  {:<44} {ns:8.1}", "expm a new h every step: full");
     }
