@@ -6,8 +6,8 @@
 //! tangential flow at the element
 //!
 //! ```text
-//! v_axial = v (1 − a),    v_tan = ω r (1 + a'),    φ = atan2(v_axial, v_tan),
-//! W² = v_axial² (1 + cot² φ) = v_axial² + v_tan²,   α = φ − θ(r) − pitch,
+//! v_axial = v (1 − a),    v_tan = ω r (1 + a'),    tan φ = v_axial / v_tan,
+//! W² = v_axial² + v_tan²,   α = φ − θ(r) − pitch,
 //! ```
 //!
 //! the element torque and thrust of the `B` blades are (eq. 9 of the paper, corrected: the paper
@@ -18,17 +18,49 @@
 //! dT = B · ½ ρ W² c(r) (C_L cos φ + C_D sin φ) dr,
 //! ```
 //!
-//! and `Q1 = Σ dQ`, `thrust = Σ dT`, `P_aero = Q1 ω`, `tsr = ω R / v`. `W²` is evaluated as the
-//! sum of squares so that it stays finite when `v_axial = 0`.
+//! and `Q1 = Σ dQ`, `thrust = Σ dT`, `P_aero = Q1 ω`, `tsr = ω R / v`.
 //!
-//! Without induction `a = a' = 0`. With induction, `a` and `a'` come from the classical BEM
-//! fixed-point iteration per element (Hansen, *Aerodynamics of Wind Turbines*, ch. 6) with
-//! Prandtl's tip loss `F = (2/π) acos(exp(−B (R − r) / (2 r |sin φ|)))`, Spera's high-induction
-//! correction of the axial momentum balance above `a_c = 0.2`, and under-relaxation
-//! [`RELAXATION`]. It stops when both `|Δa|` and `|Δa'|` fall below `bem_tolerance`, or after
-//! `bem_max_iterations`; in the latter case the last iterate is used and the result reports
-//! `converged = false`. At `v = 0` there is no axial flow for momentum theory to act on and the
-//! element is evaluated without induction (reported as converged after 0 iterations).
+//! # Induction: Ning's guaranteed-convergence BEM
+//! Without induction `a = a' = 0` and `φ = atan2(v, ω r)`. With induction, each element is
+//! solved as S. A. Ning, *A simple solution method for the blade element momentum equations with
+//! guaranteed convergence*, Wind Energy 17 (2014) 1327–1345, the method of NREL's CCBlade: one
+//! residual in the inflow angle φ alone,
+//!
+//! ```text
+//! σ' = B c / (2π r),  c_n = C_L cos φ + C_D sin φ,  c_t = C_L sin φ − C_D cos φ,
+//! κ = σ' c_n / (4 F sin² φ),   κ' = σ' c_t / (4 F sin φ cos φ),   λ_r = ω r / v,
+//! φ > 0 (momentum / empirical region):  a = κ / (1 + κ) for κ ≤ 2/3, else Buhl's correction;
+//!                                        R(φ) = sin φ / (1 − a) − cos φ (1 − κ') / λ_r
+//! φ < 0 (propeller-brake region):       a = κ / (κ − 1);
+//!                                        R(φ) = sin φ (1 − κ) − cos φ (1 − κ') / λ_r
+//! a' = κ' / (1 − κ'),
+//! ```
+//!
+//! with the Prandtl tip and (optional) hub loss `F = F_tip F_hub`,
+//! `F_tip = (2/π) acos(exp(−B (R − r) / (2 r |sin φ|)))`,
+//! `F_hub = (2/π) acos(exp(−B (r − R_hub) / (2 R_hub |sin φ|)))`. The root is bracketed as
+//! Ning prescribes — first `[ε, π/2]`; if the residual has one sign there, the propeller-brake
+//! interval `[−π/4, −ε]` when `R(−π/4) < 0 < R(−ε)`, otherwise `[π/2, π − ε]` — and found by
+//! Brent's method ([`crate::brent`]) to `bem_tolerance` in φ; the element loads then use that φ
+//! with `a`, `a'`, `C_L`, `C_D` at it. Every bracket endpoint evaluation and every Brent step
+//! counts as one residual evaluation, capped at `bem_max_iterations` per element. When no
+//! bracket holds a sign change (no BEM solution exists) or the cap is hit, the element reports
+//! `converged = false` and uses the inflow without induction (no bracket) or the best estimate
+//! (cap). At `v = 0` (no axial flow for momentum theory to act on) and `ω ≤ 0` (not a
+//! windmill; CCBlade's non-rotating case) the element is evaluated without induction.
+//!
+//! What differs from CCBlade 4.2.9 (`wisdem.ccblade`), and why:
+//! - the loss factors use `|sin φ|` as Ning's paper writes them; CCBlade's Fortran uses
+//!   `sin φ`, which makes `F` NaN for φ < 0 so that with tip or hub loss on it never enters
+//!   the propeller-brake interval and goes on to `[π/2, π − ε]`;
+//! - the residual's second term is written `(cos φ − σ' c_t / (4 F sin φ)) / λ_r`, the same
+//!   quantity as `cos φ (1 − κ') / λ_r` without the division by `cos φ`, which vanishes at π/2;
+//! - where no bracket holds a root, CCBlade sets φ = 0 and zeroes the element's loads; here
+//!   the element keeps its loads without induction and reports `converged = false`;
+//! - CCBlade integrates the element loads with a trapezoid over `[R_hub, r_1 … r_n, R_tip]`
+//!   that forces zero load at hub and tip; this model sums midpoint elements (see above);
+//! - polars: CCBlade fits a smoothing bicubic spline to tabulated data; this model evaluates
+//!   its analytic [`Polar`] exactly.
 //!
 //! # Blade geometry and polar (an approximation, not a real blade)
 //! - Chord: linear taper `c(r) = chord_scale · (chord_root + (chord_tip − chord_root)(r − r_hub)
@@ -45,12 +77,13 @@
 //!
 //! What it is not: no measured airfoil data (no camber, no Reynolds-number or thickness effects,
 //! no stall delay, no hysteresis), no cylinder root, no dynamic inflow, yaw, shear, tower shadow,
-//! tip/hub losses other than Prandtl's tip factor, no blade or tower flexibility. It reproduces
-//! the magnitude and the trends of a 1.5 MW-class rotor (torque versus wind speed, rotor speed and
-//! pitch), not a specific turbine.
+//! no blade or tower flexibility. It reproduces the magnitude and the trends of a 1.5 MW-class
+//! rotor (torque versus wind speed, rotor speed and pitch), not a specific turbine.
 #![forbid(unsafe_code)]
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+use crate::brent::{brent, Tolerance};
 
 /// Rated wind speed of the default rotor in m/s: with induction on, `omega` =
 /// [`RATED_OMEGA`] and pitch 0, the default parameters give `Q1` within ±3 % of
@@ -68,12 +101,6 @@ pub const RATED_TORQUE: f64 = 768.67e3;
 /// Default `chord_scale`: tuned so that the default rotor meets [`RATED_TORQUE`] at
 /// [`RATED_WIND_SPEED`] and [`RATED_OMEGA`] with induction on.
 pub const DEFAULT_CHORD_SCALE: f64 = 0.88;
-
-/// Under-relaxation factor of the BEM iteration: `a ← a + RELAXATION (a_new − a)`.
-pub const RELAXATION: f64 = 0.5;
-
-/// Axial induction above which Spera's correction replaces the momentum balance.
-pub const A_CRITICAL: f64 = 0.2;
 
 /// An invalid parameter or input: its name and why it is rejected.
 #[derive(Debug, Clone, PartialEq)]
@@ -183,9 +210,13 @@ pub struct RotorParameters {
     pub polar: Polar,
     /// Solve for the axial and tangential induction (BEM) instead of using the free stream.
     pub induction: bool,
-    /// Convergence tolerance of the BEM iteration on `a` and `a'`.
+    /// Prandtl's tip-loss factor in the BEM residual.
+    pub tip_loss: bool,
+    /// Prandtl's hub-loss factor in the BEM residual.
+    pub hub_loss: bool,
+    /// Tolerance of Brent's method on the inflow angle φ, in rad.
     pub bem_tolerance: f64,
-    /// Iteration cap of the BEM iteration, per element.
+    /// Cap on the BEM residual evaluations per element (bracketing and Brent steps).
     pub bem_max_iterations: i32,
 }
 
@@ -205,6 +236,8 @@ impl Default for RotorParameters {
             alpha_design: 6.0 * PI / 180.0,
             polar: Polar::default(),
             induction: true,
+            tip_loss: true,
+            hub_loss: false,
             bem_tolerance: 1e-8,
             bem_max_iterations: 500,
         }
@@ -256,9 +289,9 @@ pub struct ElementSolution {
     pub torque: f64,
     /// Thrust of this element over all blades, in N.
     pub thrust: f64,
-    /// BEM iterations taken (0 without induction).
+    /// BEM residual evaluations taken (bracketing and Brent steps; 0 without induction).
     pub iterations: u32,
-    /// Whether the BEM iteration met the tolerance (always true without induction).
+    /// Whether a BEM solution was found to the tolerance (always true without induction).
     pub converged: bool,
 }
 
@@ -273,10 +306,12 @@ pub struct RotorLoads {
     pub thrust: f64,
     /// Tip-speed ratio `ω R / v` (0 when `v = 0`, where it is undefined).
     pub tsr: f64,
-    /// Whether the BEM iteration converged at every element.
+    /// Whether the BEM solution was found at every element.
     pub converged: bool,
-    /// Largest number of BEM iterations over the elements.
+    /// Largest number of BEM residual evaluations over the elements.
     pub iterations_max: u32,
+    /// BEM residual evaluations summed over the elements.
+    pub iterations_total: u32,
 }
 
 /// Torque of one blade element per eq. 9 (corrected):
@@ -295,14 +330,264 @@ pub fn element_torque(
     0.5 * rho * w2 * chord * (cl * phi.sin() - cd * phi.cos()) * r * dr
 }
 
-/// Prandtl's tip-loss factor at radius `r` for inflow angle `phi`.
-pub fn prandtl_tip_loss(blades: f64, radius: f64, r: f64, phi: f64) -> f64 {
-    let s = phi.sin().abs();
-    if s == 0.0 {
+/// Thrust of one blade element (the normal force of eq. 9's element):
+/// `½ ρ W² c (C_L cos φ + C_D sin φ) dr`.
+pub fn element_thrust(rho: f64, w2: f64, chord: f64, cl: f64, cd: f64, phi: f64, dr: f64) -> f64 {
+    0.5 * rho * w2 * chord * (cl * phi.cos() + cd * phi.sin()) * dr
+}
+
+/// Prandtl's loss factor `(2/π) acos(exp(−f / |sin φ|))` for the exponent numerator `f`
+/// (`B (R − r) / (2 r)` at the tip, `B (r − R_hub) / (2 R_hub)` at the hub) and `|sin φ|`.
+fn prandtl_factor(f: f64, abs_sin_phi: f64) -> f64 {
+    if abs_sin_phi == 0.0 {
         return 1.0;
     }
-    let f = (-blades * (radius - r) / (2.0 * r * s)).exp();
-    2.0 / PI * f.clamp(0.0, 1.0).acos()
+    2.0 / PI * (-f / abs_sin_phi).exp().clamp(0.0, 1.0).acos()
+}
+
+/// Prandtl's tip-loss factor at radius `r` for inflow angle `phi`:
+/// `(2/π) acos(exp(−B (R − r) / (2 r |sin φ|)))`.
+pub fn prandtl_tip_loss(blades: f64, radius: f64, r: f64, phi: f64) -> f64 {
+    prandtl_factor(blades * (radius - r) / (2.0 * r), phi.sin().abs())
+}
+
+/// Prandtl's hub-loss factor at radius `r` for inflow angle `phi`:
+/// `(2/π) acos(exp(−B (r − R_hub) / (2 R_hub |sin φ|)))` (1 for `R_hub = 0`).
+pub fn prandtl_hub_loss(blades: f64, hub_radius: f64, r: f64, phi: f64) -> f64 {
+    if hub_radius <= 0.0 {
+        return 1.0;
+    }
+    prandtl_factor(
+        blades * (r - hub_radius) / (2.0 * hub_radius),
+        phi.sin().abs(),
+    )
+}
+
+/// Axial induction of the momentum/empirical region (φ > 0) from `κ = σ' c_n / (4 F sin² φ)`:
+/// momentum theory `a = κ / (1 + κ)` up to `κ = 2/3` (a = 0.4), beyond it Buhl's empirical
+/// correction of the Glauert thrust curve (Buhl 2005, NREL/TP-500-36834), written as in
+/// CCBlade: `a = (g₁ − √g₂) / g₃` with `g₁ = 2Fκ − (10/9 − F)`, `g₂ = 2Fκ − F(4/3 − F)`,
+/// `g₃ = 2Fκ − (25/9 − 2F)` (`a = 1 − 1/(2√g₂)` where `g₃` vanishes).
+pub fn axial_induction_momentum(kappa: f64, loss: f64) -> f64 {
+    if kappa <= 2.0 / 3.0 {
+        kappa / (1.0 + kappa)
+    } else {
+        let fk = 2.0 * loss * kappa;
+        let g1 = fk - (10.0 / 9.0 - loss);
+        let g2 = fk - (4.0 / 3.0 - loss) * loss;
+        let g3 = fk - (25.0 / 9.0 - 2.0 * loss);
+        if g3.abs() < 1e-6 {
+            1.0 - 0.5 / g2.sqrt()
+        } else {
+            (g1 - g2.sqrt()) / g3
+        }
+    }
+}
+
+/// Axial induction of the propeller-brake region (φ < 0): `a = κ / (κ − 1)` for `κ > 1`
+/// (the residual there does not use it; 0 otherwise, as in CCBlade).
+pub fn axial_induction_propeller_brake(kappa: f64) -> f64 {
+    if kappa > 1.0 {
+        kappa / (kappa - 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Ning's BEM residual (Ning 2014, eq. 20 and its propeller-brake form) at inflow angle `phi`
+/// given `sin φ`, `cos φ`, `κ`, `σ' c_t / (4 F sin φ)` (= `κ' cos φ`), `a` and `λ_r = ω r / v`:
+/// `sin φ / (1 − a) − cos φ (1 − κ') / λ_r` for φ > 0,
+/// `sin φ (1 − κ) − cos φ (1 − κ') / λ_r` for φ < 0.
+pub fn ning_residual(
+    phi: f64,
+    (sin_phi, cos_phi): (f64, f64),
+    kappa: f64,
+    kappa_p_cos: f64,
+    a: f64,
+    lambda_r: f64,
+) -> f64 {
+    let tangential = (cos_phi - kappa_p_cos) / lambda_r;
+    if phi > 0.0 {
+        sin_phi / (1.0 - a) - tangential
+    } else {
+        sin_phi * (1.0 - kappa) - tangential
+    }
+}
+
+/// Lower end `ε` of Ning's brackets in rad, away from φ = 0 where `κ` is singular (CCBlade's value).
+pub const PHI_EPSILON: f64 = 1e-6;
+
+/// Relative tolerance of Brent's method on φ (SciPy's `brentq` default, `4 ε`).
+const PHI_RTOL: f64 = 4.0 * f64::EPSILON;
+
+/// One span element with the quantities that depend on the parameters only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Station {
+    r: f64,
+    dr: f64,
+    chord: f64,
+    twist: f64,
+    /// Local solidity `σ' = B c / (2π r)`.
+    solidity: f64,
+    /// `B (R − r) / (2 r)`, or 0 without tip loss.
+    tip: f64,
+    /// `B (r − R_hub) / (2 R_hub)`, or 0 without hub loss.
+    hub: f64,
+}
+
+/// The BEM quantities at one trial inflow angle.
+#[derive(Debug, Clone, Copy)]
+struct Trial {
+    residual: f64,
+    a: f64,
+    a_prime: f64,
+    cl: f64,
+    cd: f64,
+}
+
+impl Station {
+    /// Ning's residual and the induction at inflow angle `phi` (module docs).
+    fn trial(&self, polar: &Polar, phi: f64, pitch: f64, lambda_r: f64) -> Trial {
+        let (s, c) = phi.sin_cos();
+        let (cl, cd) = polar.coefficients(phi - self.twist - pitch);
+        let cn = cl * c + cd * s;
+        let ct = cl * s - cd * c;
+        let abs_s = s.abs();
+        let mut loss = 1.0;
+        if self.tip > 0.0 {
+            loss *= prandtl_factor(self.tip, abs_s);
+        }
+        if self.hub > 0.0 {
+            loss *= prandtl_factor(self.hub, abs_s);
+        }
+        let q = self.solidity / (4.0 * loss * s);
+        let kappa = q * cn / s;
+        let kappa_p_cos = q * ct;
+        let a = if phi > 0.0 {
+            axial_induction_momentum(kappa, loss)
+        } else {
+            axial_induction_propeller_brake(kappa)
+        };
+        let kappa_p = kappa_p_cos / c;
+        Trial {
+            residual: ning_residual(phi, (s, c), kappa, kappa_p_cos, a, lambda_r),
+            a,
+            a_prime: kappa_p / (1.0 - kappa_p),
+            cl,
+            cd,
+        }
+    }
+
+    /// Loads at inflow angle `phi` with induction `a`, `a'` and coefficients `cl`, `cd`.
+    #[allow(clippy::too_many_arguments)]
+    fn loads(
+        &self,
+        rho: f64,
+        blades: f64,
+        inflow: &Inflow,
+        phi: f64,
+        alpha: f64,
+        (a, a_prime): (f64, f64),
+        (cl, cd): (f64, f64),
+    ) -> ElementSolution {
+        let v_axial = inflow.v * (1.0 - a);
+        let v_tan = inflow.omega * self.r * (1.0 + a_prime);
+        // CCBlade's guard: where one factor is far off (near φ = 0 or π/2), W from the other.
+        let w2 = if a.abs() > 10.0 {
+            (v_tan / phi.cos()).powi(2)
+        } else if a_prime.abs() > 10.0 {
+            (v_axial / phi.sin()).powi(2)
+        } else {
+            v_axial * v_axial + v_tan * v_tan
+        };
+        let torque = blades * element_torque(rho, w2, self.chord, cl, cd, phi, self.r, self.dr);
+        let thrust = blades * element_thrust(rho, w2, self.chord, cl, cd, phi, self.dr);
+        ElementSolution {
+            r: self.r,
+            dr: self.dr,
+            phi,
+            alpha,
+            a,
+            a_prime,
+            w2,
+            cl,
+            cd,
+            torque,
+            thrust,
+            iterations: 0,
+            converged: true,
+        }
+    }
+
+    /// The element without induction: `φ = atan2(v, ω r)`.
+    fn free_stream(&self, p: &RotorParameters, inflow: &Inflow) -> ElementSolution {
+        let phi = inflow.v.atan2(inflow.omega * self.r);
+        let alpha = phi - self.twist - inflow.pitch;
+        let coefficients = p.polar.coefficients(alpha);
+        self.loads(
+            p.rho,
+            f64::from(p.blades),
+            inflow,
+            phi,
+            alpha,
+            (0.0, 0.0),
+            coefficients,
+        )
+    }
+
+    /// Solve the element at `inflow` (module docs: Ning's bracket, Brent's method).
+    fn solve(&self, p: &RotorParameters, inflow: &Inflow) -> ElementSolution {
+        if !(p.induction && inflow.v > 0.0 && inflow.omega > 0.0) {
+            return self.free_stream(p, inflow);
+        }
+        let lambda_r = inflow.omega * self.r / inflow.v;
+        let residual = |phi: f64| self.trial(&p.polar, phi, inflow.pitch, lambda_r).residual;
+        let cap = u32::try_from(p.bem_max_iterations).unwrap_or(1).max(1);
+        let mut evaluations = 2;
+        let lo = (PHI_EPSILON, residual(PHI_EPSILON));
+        let hi = (FRAC_PI_2, residual(FRAC_PI_2));
+        let (x0, x1) = if lo.1 * hi.1 <= 0.0 {
+            (lo, hi)
+        } else {
+            evaluations += 2;
+            let brake_lo = (-FRAC_PI_4, residual(-FRAC_PI_4));
+            let brake_hi = (-PHI_EPSILON, residual(-PHI_EPSILON));
+            if brake_lo.1 < 0.0 && brake_hi.1 > 0.0 {
+                (brake_lo, brake_hi)
+            } else {
+                evaluations += 1;
+                (hi, (PI - PHI_EPSILON, residual(PI - PHI_EPSILON)))
+            }
+        };
+        let tol = Tolerance {
+            xtol: p.bem_tolerance,
+            rtol: PHI_RTOL,
+        };
+        match brent(residual, x0, x1, tol, cap.saturating_sub(evaluations)) {
+            Ok(root) => {
+                let t = self.trial(&p.polar, root.x, inflow.pitch, lambda_r);
+                let mut e = self.loads(
+                    p.rho,
+                    f64::from(p.blades),
+                    inflow,
+                    root.x,
+                    root.x - self.twist - inflow.pitch,
+                    (t.a, t.a_prime),
+                    (t.cl, t.cd),
+                );
+                e.iterations = evaluations + root.evaluations;
+                e.converged = root.converged && evaluations <= cap;
+                e
+            }
+            Err(_) => {
+                // No bracket holds a sign change: no BEM solution exists at this element.
+                let mut e = self.free_stream(p, inflow);
+                e.iterations = evaluations;
+                e.converged = false;
+                e
+            }
+        }
+    }
 }
 
 impl RotorParameters {
@@ -380,7 +665,7 @@ impl RotorParameters {
             self.bem_tolerance > 0.0,
             "bem_tolerance",
             self.bem_tolerance,
-            "must be > 0",
+            "must be > 0 rad",
         )?;
         check(
             self.bem_max_iterations >= 1,
@@ -416,132 +701,101 @@ impl RotorParameters {
         self.hub_radius + (f64::from(i) + 0.5) * self.element_width()
     }
 
+    fn station(&self, i: i32) -> Station {
+        let r = self.element_radius(i);
+        let b = f64::from(self.blades);
+        Station {
+            r,
+            dr: self.element_width(),
+            chord: self.chord(r),
+            twist: self.twist(r),
+            solidity: self.solidity(r),
+            tip: if self.tip_loss {
+                b * (self.radius - r) / (2.0 * r)
+            } else {
+                0.0
+            },
+            hub: if self.hub_loss && self.hub_radius > 0.0 {
+                b * (r - self.hub_radius) / (2.0 * self.hub_radius)
+            } else {
+                0.0
+            },
+        }
+    }
+
     /// Solve element `i` at `inflow`. The parameters and the inflow must be valid.
     pub fn solve_element(&self, i: i32, inflow: &Inflow) -> ElementSolution {
-        let r = self.element_radius(i);
-        let dr = self.element_width();
-        let (a, a_prime, iterations, converged) = if self.induction && inflow.v > 0.0 {
-            self.induction_factors(r, inflow)
-        } else {
-            (0.0, 0.0, 0, true)
-        };
-        let mut e = self.element_loads(r, dr, inflow, a, a_prime);
-        e.iterations = iterations;
-        e.converged = converged;
-        e
-    }
-
-    /// Loads at radius `r` for given induction factors.
-    fn element_loads(
-        &self,
-        r: f64,
-        dr: f64,
-        inflow: &Inflow,
-        a: f64,
-        a_prime: f64,
-    ) -> ElementSolution {
-        let v_axial = inflow.v * (1.0 - a);
-        let v_tan = inflow.omega * r * (1.0 + a_prime);
-        let phi = v_axial.atan2(v_tan);
-        let w2 = v_axial * v_axial + v_tan * v_tan;
-        let alpha = phi - self.twist(r) - inflow.pitch;
-        let (cl, cd) = self.polar.coefficients(alpha);
-        let chord = self.chord(r);
-        let b = f64::from(self.blades);
-        let torque = b * element_torque(self.rho, w2, chord, cl, cd, phi, r, dr);
-        let thrust = b * 0.5 * self.rho * w2 * chord * (cl * phi.cos() + cd * phi.sin()) * dr;
-        ElementSolution {
-            r,
-            dr,
-            phi,
-            alpha,
-            a,
-            a_prime,
-            w2,
-            cl,
-            cd,
-            torque,
-            thrust,
-            iterations: 0,
-            converged: true,
-        }
-    }
-
-    /// The BEM fixed-point iteration at radius `r`: `(a, a', iterations, converged)`.
-    fn induction_factors(&self, r: f64, inflow: &Inflow) -> (f64, f64, u32, bool) {
-        let sigma = self.solidity(r);
-        let b = f64::from(self.blades);
-        let theta = self.twist(r) + inflow.pitch;
-        let (mut a, mut ap) = (0.0_f64, 0.0_f64);
-        let max = u32::try_from(self.bem_max_iterations).unwrap_or(1).max(1);
-        for it in 1..=max {
-            let v_axial = inflow.v * (1.0 - a);
-            let v_tan = inflow.omega * r * (1.0 + ap);
-            let phi = v_axial.atan2(v_tan);
-            let (cl, cd) = self.polar.coefficients(phi - theta);
-            let (s, c) = phi.sin_cos();
-            let cn = cl * c + cd * s;
-            let ct = cl * s - cd * c;
-            let f = prandtl_tip_loss(b, self.radius, r, phi);
-            let a_momentum = sigma * cn / (4.0 * f * s * s + sigma * cn);
-            let a_new = if a_momentum > A_CRITICAL && cn > 0.0 {
-                let k = 4.0 * f * s * s / (sigma * cn);
-                let kk = k * (1.0 - 2.0 * A_CRITICAL);
-                0.5 * (2.0 + kk
-                    - ((kk + 2.0).powi(2) + 4.0 * (k * A_CRITICAL * A_CRITICAL - 1.0)).sqrt())
-            } else {
-                a_momentum
-            };
-            let ap_new = if v_tan == 0.0 {
-                0.0
-            } else {
-                sigma * ct / (4.0 * f * s * c - sigma * ct)
-            };
-            if !(a_new.is_finite() && ap_new.is_finite()) {
-                return (a, ap, it, false);
-            }
-            let done =
-                (a_new - a).abs() < self.bem_tolerance && (ap_new - ap).abs() < self.bem_tolerance;
-            a += RELAXATION * (a_new - a);
-            ap += RELAXATION * (ap_new - ap);
-            if done {
-                return (a, ap, it, true);
-            }
-        }
-        (a, ap, max, false)
+        self.station(i).solve(self, inflow)
     }
 
     /// Every element's solution at `inflow`.
     pub fn elements(&self, inflow: &Inflow) -> Result<Vec<ElementSolution>, ValueError> {
-        self.validate()?;
+        Rotor::new(*self)?.elements(inflow)
+    }
+
+    /// Integrated loads at `inflow`; `Err` names an invalid parameter or input. Builds a
+    /// [`Rotor`] each call; keep one to evaluate many operating points.
+    pub fn loads(&self, inflow: &Inflow) -> Result<RotorLoads, ValueError> {
+        Rotor::new(*self)?.loads(inflow)
+    }
+}
+
+/// A rotor ready to evaluate: validated parameters and the span elements' geometry
+/// (radius, chord, twist, solidity, loss exponents) computed once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rotor {
+    params: RotorParameters,
+    stations: Vec<Station>,
+}
+
+impl Rotor {
+    /// Validate `params` and lay out the span elements.
+    pub fn new(params: RotorParameters) -> Result<Self, ValueError> {
+        params.validate()?;
+        Ok(Self {
+            stations: (0..params.n_elements).map(|i| params.station(i)).collect(),
+            params,
+        })
+    }
+
+    /// The parameters.
+    pub fn parameters(&self) -> &RotorParameters {
+        &self.params
+    }
+
+    /// Every element's solution at `inflow`; `Err` names an invalid input.
+    pub fn elements(&self, inflow: &Inflow) -> Result<Vec<ElementSolution>, ValueError> {
         inflow.validate()?;
-        Ok((0..self.n_elements)
-            .map(|i| self.solve_element(i, inflow))
+        Ok(self
+            .stations
+            .iter()
+            .map(|s| s.solve(&self.params, inflow))
             .collect())
     }
 
-    /// Integrated loads at `inflow`; `Err` names an invalid parameter or input.
+    /// Integrated loads at `inflow`; `Err` names an invalid input.
     pub fn loads(&self, inflow: &Inflow) -> Result<RotorLoads, ValueError> {
-        self.validate()?;
         inflow.validate()?;
         let mut out = RotorLoads {
             torque: 0.0,
             power: 0.0,
             thrust: 0.0,
             tsr: if inflow.v > 0.0 {
-                inflow.omega * self.radius / inflow.v
+                inflow.omega * self.params.radius / inflow.v
             } else {
                 0.0
             },
             converged: true,
             iterations_max: 0,
+            iterations_total: 0,
         };
-        for i in 0..self.n_elements {
-            let e = self.solve_element(i, inflow);
+        for s in &self.stations {
+            let e = s.solve(&self.params, inflow);
             out.torque += e.torque;
             out.thrust += e.thrust;
             out.converged &= e.converged;
             out.iterations_max = out.iterations_max.max(e.iterations);
+            out.iterations_total += e.iterations;
         }
         out.power = out.torque * inflow.omega;
         Ok(out)

@@ -13,4 +13,5 @@
 #![warn(missing_docs)]
 
 pub mod aero;
+pub mod brent;
 pub mod fmi2;
