@@ -1,16 +1,21 @@
 //! `Rotor.fmu`: the blade-element rotor as an FMI 2.0 Co-Simulation slave.
 //!
 //! [`table`] holds the variable table; [`RotorFmu`] implements [`fmi_layer::Model`] over
-//! [`crate::aero`]. The outputs are algebraic in the inputs: they are recomputed whenever an input
-//! or parameter is set, and `do_step` only advances the time.
+//! [`crate::aero`]. The outputs are algebraic in the inputs and evaluated lazily: setting an
+//! input or parameter only drops the cached loads, and the first read of an output afterwards
+//! solves the rotor once (the span geometry is cached too, until a parameter changes). The
+//! result is the same pure function of parameters and inputs as an eager evaluation, so
+//! `do_step` only advances the time and FMU states hold no cache.
 #![forbid(unsafe_code)]
 
 pub mod table;
 
+use std::cell::OnceCell;
+
 use fmi_layer::table::{DefaultExperiment, ModelInfo, Variable};
 use fmi_layer::{Model, ModelError, ModelResult};
 
-use crate::aero::{Inflow, Polar, RotorLoads, RotorParameters, ValueError};
+use crate::aero::{Inflow, Polar, Rotor, RotorLoads, RotorParameters, ValueError};
 use fmi_layer::bytes::{Reader, Writer};
 use table::Var;
 
@@ -20,7 +25,7 @@ pub static INFO: ModelInfo = ModelInfo {
     model_identifier: "Rotor",
     description: "Aerodynamic torque, power and thrust of a 77 m, 1.5 MW-class three-blade wind-turbine \
                   rotor by blade elements (eq. 9 of the paper, corrected), with optional BEM induction \
-                  and Prandtl tip loss. Inputs wind speed, rotor speed and pitch; outputs Q1 for \
+                  (Ning's guaranteed-convergence method, Buhl correction, Prandtl tip and hub loss). Inputs wind speed, rotor speed and pitch; outputs Q1 for \
                   Gearbox.fmu. Algebraic: no state.",
     author: "Gearbox developers",
     version: env!("CARGO_PKG_VERSION"),
@@ -31,15 +36,19 @@ pub static INFO: ModelInfo = ModelInfo {
     documentation_html: include_str!("documentation.html"),
 };
 
-/// Version of the serialized state layout of [`RotorFmu`].
-pub const STATE_VERSION: u32 = 1;
+/// Version of the serialized state layout of [`RotorFmu`] (2: `tip_loss`, `hub_loss`).
+pub const STATE_VERSION: u32 = 2;
 
-/// The Rotor FMU instance: parameters, present inputs, and the loads they give.
+/// The Rotor FMU instance: parameters, present inputs, and the loads they give (computed on
+/// first read).
 #[derive(Debug, Clone)]
 pub struct RotorFmu {
     params: RotorParameters,
     inflow: Inflow,
-    loads: Result<RotorLoads, ValueError>,
+    /// The span geometry of `params`, built on first use after a parameter change.
+    rotor: OnceCell<Result<Rotor, ValueError>>,
+    /// The loads at `inflow`, solved on first read after an input or parameter change.
+    loads: OnceCell<Result<RotorLoads, ValueError>>,
     time: f64,
     initialized: bool,
 }
@@ -57,11 +66,11 @@ fn value_error(e: ValueError) -> ModelError {
 impl RotorFmu {
     /// An instance with the given parameters and inflow (not yet initialized).
     pub fn with(params: RotorParameters, inflow: Inflow) -> Self {
-        let loads = params.loads(&inflow);
         Self {
             params,
             inflow,
-            loads,
+            rotor: OnceCell::new(),
+            loads: OnceCell::new(),
             time: 0.0,
             initialized: false,
         }
@@ -77,18 +86,39 @@ impl RotorFmu {
         &self.inflow
     }
 
-    /// The loads at the present inputs, or the parameter or input that prevents them.
+    /// The loads at the present inputs, or the parameter or input that prevents them; solved
+    /// now unless already solved since the last change of an input or parameter.
     pub fn loads(&self) -> Result<&RotorLoads, &ValueError> {
-        self.loads.as_ref()
+        self.loads
+            .get_or_init(|| {
+                self.rotor
+                    .get_or_init(|| Rotor::new(self.params))
+                    .as_ref()
+                    .map_err(Clone::clone)
+                    .and_then(|rotor| rotor.loads(&self.inflow))
+            })
+            .as_ref()
     }
 
-    fn refresh(&mut self) {
-        self.loads = self.params.loads(&self.inflow);
+    /// Whether the loads at the present inputs have been solved already (the next read of an
+    /// output costs no rotor evaluation).
+    pub fn loads_cached(&self) -> bool {
+        self.loads.get().is_some()
+    }
+
+    /// An input changed: the loads are solved again on the next read.
+    fn inputs_changed(&mut self) {
+        self.loads = OnceCell::new();
+    }
+
+    /// A parameter changed: the span geometry and the loads are rebuilt on the next read.
+    fn parameters_changed(&mut self) {
+        self.rotor = OnceCell::new();
+        self.loads = OnceCell::new();
     }
 
     fn output(&self) -> ModelResult<&RotorLoads> {
-        self.loads
-            .as_ref()
+        self.loads()
             .map_err(|e| ModelError::error(format!("outputs unavailable: {e}")))
     }
 
@@ -182,13 +212,13 @@ impl Model for RotorFmu {
                     .ok_or_else(|| unknown(vr, "settable Real"))?;
                 Self::check_alone(name, value, positive)?;
                 *field = value;
-                self.refresh();
+                self.parameters_changed();
                 return Ok(());
             }
         }
         inflow.validate().map_err(value_error)?;
         self.inflow = inflow;
-        self.refresh();
+        self.inputs_changed();
         Ok(())
     }
 
@@ -200,6 +230,9 @@ impl Model for RotorFmu {
                 Var::BemMaxIterations => self.params.bem_max_iterations,
                 Var::BemIterationsMax => {
                     i32::try_from(self.output()?.iterations_max).unwrap_or(i32::MAX)
+                }
+                Var::BemEvaluations => {
+                    i32::try_from(self.output()?.iterations_total).unwrap_or(i32::MAX)
                 }
                 _ => return Err(unknown(vr, "Integer")),
             },
@@ -217,13 +250,15 @@ impl Model for RotorFmu {
             return Err(ModelError::error(format!("{name} = {value} must be >= 1")));
         }
         *field = value;
-        self.refresh();
+        self.parameters_changed();
         Ok(())
     }
 
     fn get_boolean(&self, vr: u32) -> ModelResult<bool> {
         match Var::from_vr(vr).ok_or_else(|| unknown(vr, "Boolean"))? {
             Var::Induction => Ok(self.params.induction),
+            Var::TipLoss => Ok(self.params.tip_loss),
+            Var::HubLoss => Ok(self.params.hub_loss),
             Var::BemConverged => Ok(self.output()?.converged),
             _ => Err(unknown(vr, "Boolean")),
         }
@@ -232,16 +267,17 @@ impl Model for RotorFmu {
     fn set_boolean(&mut self, vr: u32, value: bool) -> ModelResult<()> {
         match Var::from_vr(vr).ok_or_else(|| unknown(vr, "Boolean"))? {
             Var::Induction => self.params.induction = value,
+            Var::TipLoss => self.params.tip_loss = value,
+            Var::HubLoss => self.params.hub_loss = value,
             _ => return Err(unknown(vr, "settable Boolean")),
         }
-        self.refresh();
+        self.parameters_changed();
         Ok(())
     }
 
     fn initialize(&mut self, start_time: f64) -> ModelResult<()> {
         self.params.validate().map_err(value_error)?;
         self.inflow.validate().map_err(value_error)?;
-        self.refresh();
         self.time = start_time;
         self.initialized = true;
         Ok(())
@@ -279,6 +315,8 @@ impl Model for RotorFmu {
         w.i32(p.n_elements);
         w.i32(p.bem_max_iterations);
         w.bool(p.induction);
+        w.bool(p.tip_loss);
+        w.bool(p.hub_loss);
         w.f64(self.inflow.v);
         w.f64(self.inflow.omega);
         w.f64(self.inflow.pitch);
@@ -319,6 +357,8 @@ fn decode(bytes: &[u8]) -> Result<RotorFmu, String> {
     p.n_elements = r.i32("n_elements")?;
     p.bem_max_iterations = r.i32("bem_max_iterations")?;
     p.induction = r.bool("induction")?;
+    p.tip_loss = r.bool("tip_loss")?;
+    p.hub_loss = r.bool("hub_loss")?;
     let inflow = Inflow {
         v: r.f64("v")?,
         omega: r.f64("omega")?,

@@ -26,9 +26,11 @@ fmi_layer::variable_table! {
     Tsr = 13, "tsr", calculated("1", None), Output, Continuous, CALC,
         "Tip-speed ratio omega*R/v (0 when v = 0, where it is undefined)", [V, Omega, Pitch];
     BemConverged = 14, "bem_converged", Kind::Boolean { start: None }, Output, Discrete, CALC,
-        "False when the BEM iteration hit bem_max_iterations at some element: the outputs then use the last iterate (a warning, not an error)", [V, Omega, Pitch];
+        "False when some element has no BEM solution (no sign change of Ning's residual on any of its brackets: that element then uses the inflow without induction) or hit bem_max_iterations (best estimate used); a warning, not an error. True without induction", [V, Omega, Pitch];
     BemIterationsMax = 15, "bem_iterations_max", Kind::Integer { start: None, min: Some(0), max: None }, Output, Discrete, CALC,
-        "Largest number of BEM iterations over the span elements at the present inputs (0 without induction)", [V, Omega, Pitch];
+        "Largest number of BEM residual evaluations (bracket ends and Brent steps) over the span elements at the present inputs (0 without induction)", [V, Omega, Pitch];
+    BemEvaluations = 16, "bem_evaluations", Kind::Integer { start: None, min: Some(0), max: None }, Output, Discrete, CALC,
+        "BEM residual evaluations summed over the span elements at the present inputs (0 without induction)", [V, Omega, Pitch];
 
     Radius = 100, "R", real(38.5, "m", POS, None), Parameter, Fixed, None,
         "Tip radius (77 m diameter, 1.5 MW class); must be > 0", [];
@@ -56,11 +58,15 @@ fmi_layer::variable_table! {
     AlphaStall = 112, "alpha_stall", real(12.0 * DEG, "rad", POS, Some(std::f64::consts::FRAC_PI_4)), Parameter, Fixed, None,
         "Stall angle: C_L = 2 pi alpha up to it, flat plate from alpha_stall + 8 deg, linear blend between", [];
     Induction = 113, "induction", boolean(true), Parameter, Fixed, None,
-        "Solve axial and tangential induction by BEM with Prandtl tip loss (false: inflow from v and omega r directly)", [];
-    BemTolerance = 114, "bem_tolerance", real(1e-8, "1", POS, None), Parameter, Fixed, None,
-        "Convergence tolerance of the BEM iteration on a and a'; must be > 0", [];
+        "Solve axial and tangential induction by BEM, Ning's guaranteed-convergence method with Buhl's high-induction correction (false: inflow from v and omega r directly)", [];
+    BemTolerance = 114, "bem_tolerance", real(1e-8, "rad", POS, None), Parameter, Fixed, None,
+        "Tolerance of Brent's method on the inflow angle phi of each element; must be > 0", [];
     BemMaxIterations = 115, "bem_max_iterations", integer(500, 1, None), Parameter, Fixed, None,
-        "Iteration cap of the BEM iteration per element", [];
+        "Cap on the BEM residual evaluations per element (bracket ends and Brent steps)", [];
+    TipLoss = 116, "tip_loss", boolean(true), Parameter, Fixed, None,
+        "Prandtl tip loss in the BEM residual", [];
+    HubLoss = 117, "hub_loss", boolean(false), Parameter, Fixed, None,
+        "Prandtl hub loss in the BEM residual", [];
 
     Area = 200, "area", calculated("m2", POS), CalculatedParameter, Fixed, CALC,
         "Swept area pi R^2", [];
