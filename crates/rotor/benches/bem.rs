@@ -1,0 +1,89 @@
+//! Figures of the BEM rotor: µs per rotor evaluation and residual evaluations per element.
+//! Run with `cargo bench -p rotor --bench bem`. Prints figures; asserts nothing on time.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use fmi_layer::Model;
+use rotor::aero::{Inflow, Rotor, RotorParameters};
+use rotor::fmi2::table::Var;
+use rotor::fmi2::RotorFmu;
+
+/// Best of 7 runs of `reps` calls, in µs per call.
+fn best_us(reps: u32, mut f: impl FnMut()) -> f64 {
+    f();
+    let mut best = f64::INFINITY;
+    for _ in 0..7 {
+        let start = Instant::now();
+        for _ in 0..reps {
+            f();
+        }
+        best = best.min(start.elapsed().as_secs_f64() * 1e6 / f64::from(reps));
+    }
+    best
+}
+
+fn main() {
+    let points = [
+        ("below rated  v = 8, w = 1.36, pitch 0  ", 8.0, 1.36, 0.0),
+        ("rated        v = 11.5, w = 1.95, pitch 0", 11.5, 1.95, 0.0),
+        ("above rated  v = 18, w = 1.95, pitch 15", 18.0, 1.95, 15.0),
+        ("high pitch   v = 4, w = 2.3, pitch 15   ", 4.0, 2.3, 15.0),
+    ];
+    for n in [40, 100] {
+        let params = RotorParameters {
+            n_elements: n,
+            ..Default::default()
+        };
+        let rotor = Rotor::new(params).expect("valid parameters");
+        println!("Rotor::loads, {n} elements, best of 7 runs");
+        for (name, v, omega, pitch_deg) in points {
+            let inflow = Inflow {
+                v,
+                omega,
+                pitch: f64::to_radians(pitch_deg),
+            };
+            let l = rotor.loads(&inflow).expect("valid inflow");
+            let us = best_us(20_000, || {
+                black_box(rotor.loads(black_box(&inflow)).expect("valid inflow"));
+            });
+            println!(
+                "  {name}: {us:6.2} µs/evaluation, {:5.2} residual evaluations/element (max {}), converged {}",
+                f64::from(l.iterations_total) / f64::from(n),
+                l.iterations_max,
+                l.converged
+            );
+        }
+    }
+
+    let params = RotorParameters::default();
+    let inflow = Inflow {
+        v: 11.5,
+        omega: 1.95,
+        pitch: 0.0,
+    };
+    let us = best_us(20_000, || {
+        black_box(params.loads(black_box(&inflow)).expect("valid"));
+    });
+    println!("RotorParameters::loads (lays out the 40 elements each call): {us:6.2} µs");
+
+    // One co-simulation step of Rotor.fmu through the Model trait: set the three inputs, step,
+    // read Q1 (one rotor solve, lazily at the read), then read P_aero and thrust (cached).
+    let mut m = RotorFmu::new();
+    m.initialize(0.0).expect("initialize");
+    let mut t = 0.0;
+    let mut k = 0u32;
+    let us = best_us(20_000, || {
+        k = k.wrapping_add(1);
+        let w = 1.9 + 1e-6 * f64::from(k % 1000);
+        m.set_real(Var::V as u32, 11.5).expect("v");
+        m.set_real(Var::Omega as u32, w).expect("omega");
+        m.set_real(Var::Pitch as u32, 0.0).expect("pitch");
+        m.do_step(t, 0.01).expect("step");
+        t += 0.01;
+        black_box(m.get_real(Var::Q1 as u32).expect("Q1"));
+        black_box(m.get_real(Var::PAero as u32).expect("P_aero"));
+        black_box(m.get_real(Var::Thrust as u32).expect("thrust"));
+    });
+    println!("RotorFmu step (3 set_real, do_step, 3 get_real) near rated: {us:6.2} µs");
+}
