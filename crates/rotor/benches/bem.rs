@@ -9,8 +9,15 @@ use rotor::aero::{Inflow, Rotor, RotorParameters};
 use rotor::fmi2::table::Var;
 use rotor::fmi2::RotorFmu;
 
-/// Best of 7 runs of `reps` calls, in µs per call.
+/// Best of 7 runs of `reps` calls (scaled down by `BEM_BENCH_SCALE`, e.g. 100 under
+/// callgrind), in µs per call.
 fn best_us(reps: u32, mut f: impl FnMut()) -> f64 {
+    let scale = std::env::var("BEM_BENCH_SCALE")
+        .ok()
+        .and_then(|s| s.parse::<u32>().ok())
+        .unwrap_or(1)
+        .max(1);
+    let reps = (reps / scale).max(1);
     f();
     let mut best = f64::INFINITY;
     for _ in 0..7 {

@@ -83,7 +83,7 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use crate::brent::{brent, Tolerance};
+use crate::brent::{brent_with, Point, Tolerance};
 
 /// Rated wind speed of the default rotor in m/s: with induction on, `omega` =
 /// [`RATED_OMEGA`] and pitch 0, the default parameters give `Q1` within ±3 % of
@@ -156,7 +156,10 @@ impl Polar {
     /// `(C_L, C_D)` at angle of attack `alpha` (rad, any value; the flat plate is π-periodic).
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
         let attached = |a: f64| (2.0 * PI * a, self.cd0 + self.k_drag * a * a);
-        let flat = |a: f64| ((2.0 * a).sin(), self.cd0 + 2.0 * a.sin().powi(2));
+        let flat = |a: f64| {
+            let (s, c) = libm::sincos(a);
+            (2.0 * s * c, self.cd0 + 2.0 * s * s)
+        };
         let x = alpha.abs();
         if x <= self.alpha_stall {
             attached(alpha)
@@ -327,13 +330,13 @@ pub fn element_torque(
     r: f64,
     dr: f64,
 ) -> f64 {
-    0.5 * rho * w2 * chord * (cl * phi.sin() - cd * phi.cos()) * r * dr
+    0.5 * rho * w2 * chord * tangential_coefficient(cl, cd, phi.sin_cos()) * r * dr
 }
 
 /// Thrust of one blade element (the normal force of eq. 9's element):
 /// `½ ρ W² c (C_L cos φ + C_D sin φ) dr`.
 pub fn element_thrust(rho: f64, w2: f64, chord: f64, cl: f64, cd: f64, phi: f64, dr: f64) -> f64 {
-    0.5 * rho * w2 * chord * (cl * phi.cos() + cd * phi.sin()) * dr
+    0.5 * rho * w2 * chord * normal_coefficient(cl, cd, phi.sin_cos()) * dr
 }
 
 /// Prandtl's loss factor `(2/π) acos(exp(−f / |sin φ|))` for the exponent numerator `f`
@@ -420,6 +423,31 @@ pub const PHI_EPSILON: f64 = 1e-6;
 /// Relative tolerance of Brent's method on φ (SciPy's `brentq` default, `4 ε`).
 const PHI_RTOL: f64 = 4.0 * f64::EPSILON;
 
+/// The ends of Ning's brackets: `ε`, `π/2`, `−π/4`, `−ε`, `π − ε`.
+const BRACKET_ENDS: [f64; 5] = [
+    PHI_EPSILON,
+    FRAC_PI_2,
+    -FRAC_PI_4,
+    -PHI_EPSILON,
+    PI - PHI_EPSILON,
+];
+
+/// Above this exponent `f / |sin φ|`, `exp(−x) < 5e-18` and Prandtl's factor is 1 to within
+/// rounding (`acos` of it rounds to π/2): the `exp` and `acos` are skipped.
+const LOSS_EXPONENT_NEGLIGIBLE: f64 = 40.0;
+
+/// Relative lengthening of the Newton step from the neighbour's guess (see `Station::solve`).
+const NEWTON_OVERSHOOT: f64 = 0.02;
+
+/// `sin φ`, `cos φ` and the loss factor at one bracket end, per station.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BracketEnd {
+    phi: f64,
+    sin: f64,
+    cos: f64,
+    loss: f64,
+}
+
 /// One span element with the quantities that depend on the parameters only.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Station {
@@ -433,33 +461,126 @@ struct Station {
     tip: f64,
     /// `B (r − R_hub) / (2 R_hub)`, or 0 without hub loss.
     hub: f64,
+    /// [`BRACKET_ENDS`] with their sines, cosines and loss factors.
+    ends: [BracketEnd; 5],
 }
 
-/// The BEM quantities at one trial inflow angle.
+/// What one residual evaluation leaves for the loads at the root.
 #[derive(Debug, Clone, Copy)]
 struct Trial {
-    residual: f64,
+    sin: f64,
+    cos: f64,
     a: f64,
-    a_prime: f64,
+    /// `κ' cos φ = σ' c_t / (4 F sin φ)`.
+    kappa_p_cos: f64,
     cl: f64,
     cd: f64,
 }
 
+/// What the solution at one element tells the next: its inflow angle and the slope of its
+/// residual there.
+#[derive(Debug, Clone, Copy)]
+struct Hint {
+    phi: f64,
+    slope: f64,
+}
+
+/// The hints of the last three elements solved, hub to tip.
+#[derive(Debug, Default, Clone, Copy)]
+struct Hints {
+    last: [Option<Hint>; 3],
+}
+
+impl Hints {
+    fn push(&mut self, h: Option<Hint>) {
+        self.last = [h, self.last[0], self.last[1]];
+    }
+
+    /// The next element's guess of φ and slope: φ extrapolated from the last three elements
+    /// (quadratic; elements are equally spaced), two (linear) or one.
+    fn extrapolated(&self) -> Option<Hint> {
+        match self.last {
+            [Some(a), Some(b), Some(c)] => Some(Hint {
+                phi: 3.0 * a.phi - 3.0 * b.phi + c.phi,
+                slope: a.slope,
+            }),
+            [Some(a), Some(b), None] => Some(Hint {
+                phi: 2.0 * a.phi - b.phi,
+                slope: a.slope,
+            }),
+            [last, _, _] => last,
+        }
+    }
+}
+
 impl Station {
-    /// Ning's residual and the induction at inflow angle `phi` (module docs).
-    fn trial(&self, polar: &Polar, phi: f64, pitch: f64, lambda_r: f64) -> Trial {
-        let (s, c) = phi.sin_cos();
+    fn new(p: &RotorParameters, i: i32) -> Self {
+        let r = p.element_radius(i);
+        let b = f64::from(p.blades);
+        let mut s = Station {
+            r,
+            dr: p.element_width(),
+            chord: p.chord(r),
+            twist: p.twist(r),
+            solidity: p.solidity(r),
+            tip: if p.tip_loss {
+                b * (p.radius - r) / (2.0 * r)
+            } else {
+                0.0
+            },
+            hub: if p.hub_loss && p.hub_radius > 0.0 {
+                b * (r - p.hub_radius) / (2.0 * p.hub_radius)
+            } else {
+                0.0
+            },
+            ends: [BracketEnd {
+                phi: 0.0,
+                sin: 0.0,
+                cos: 1.0,
+                loss: 1.0,
+            }; 5],
+        };
+        let mut ends = s.ends;
+        for (end, phi) in ends.iter_mut().zip(BRACKET_ENDS) {
+            let (sin, cos) = phi.sin_cos();
+            *end = BracketEnd {
+                phi,
+                sin,
+                cos,
+                loss: s.loss(sin.abs()),
+            };
+        }
+        s.ends = ends;
+        s
+    }
+
+    /// Prandtl's `F = F_tip F_hub` at `|sin φ|`.
+    fn loss(&self, abs_sin: f64) -> f64 {
+        let factor = |f: f64| {
+            if f > 0.0 && f < LOSS_EXPONENT_NEGLIGIBLE * abs_sin {
+                prandtl_factor(f, abs_sin)
+            } else {
+                1.0
+            }
+        };
+        factor(self.tip) * factor(self.hub)
+    }
+
+    /// Ning's residual at `phi` given its sine, cosine and loss factor (module docs), with
+    /// `inv_lambda = v / (ω r)`.
+    #[allow(clippy::too_many_arguments)]
+    fn residual_at(
+        &self,
+        polar: &Polar,
+        phi: f64,
+        (s, c): (f64, f64),
+        loss: f64,
+        pitch: f64,
+        inv_lambda: f64,
+    ) -> (f64, Trial) {
         let (cl, cd) = polar.coefficients(phi - self.twist - pitch);
         let cn = cl * c + cd * s;
         let ct = cl * s - cd * c;
-        let abs_s = s.abs();
-        let mut loss = 1.0;
-        if self.tip > 0.0 {
-            loss *= prandtl_factor(self.tip, abs_s);
-        }
-        if self.hub > 0.0 {
-            loss *= prandtl_factor(self.hub, abs_s);
-        }
         let q = self.solidity / (4.0 * loss * s);
         let kappa = q * cn / s;
         let kappa_p_cos = q * ct;
@@ -468,24 +589,36 @@ impl Station {
         } else {
             axial_induction_propeller_brake(kappa)
         };
-        let kappa_p = kappa_p_cos / c;
-        Trial {
-            residual: ning_residual(phi, (s, c), kappa, kappa_p_cos, a, lambda_r),
-            a,
-            a_prime: kappa_p / (1.0 - kappa_p),
-            cl,
-            cd,
-        }
+        let f = ning_residual(phi, (s, c), kappa, kappa_p_cos, a, 1.0 / inv_lambda);
+        (
+            f,
+            Trial {
+                sin: s,
+                cos: c,
+                a,
+                kappa_p_cos,
+                cl,
+                cd,
+            },
+        )
     }
 
-    /// Loads at inflow angle `phi` with induction `a`, `a'` and coefficients `cl`, `cd`.
+    /// Ning's residual at any `phi`.
+    fn residual(&self, polar: &Polar, phi: f64, pitch: f64, inv_lambda: f64) -> (f64, Trial) {
+        let (s, c) = libm::sincos(phi);
+        let loss = self.loss(s.abs());
+        self.residual_at(polar, phi, (s, c), loss, pitch, inv_lambda)
+    }
+
+    /// Loads at inflow angle `phi` with sine and cosine `(s, c)`, induction `a`, `a'` and
+    /// coefficients `cl`, `cd`.
     #[allow(clippy::too_many_arguments)]
     fn loads(
         &self,
         rho: f64,
         blades: f64,
         inflow: &Inflow,
-        phi: f64,
+        (phi, s, c): (f64, f64, f64),
         alpha: f64,
         (a, a_prime): (f64, f64),
         (cl, cd): (f64, f64),
@@ -494,14 +627,13 @@ impl Station {
         let v_tan = inflow.omega * self.r * (1.0 + a_prime);
         // CCBlade's guard: where one factor is far off (near φ = 0 or π/2), W from the other.
         let w2 = if a.abs() > 10.0 {
-            (v_tan / phi.cos()).powi(2)
+            (v_tan / c).powi(2)
         } else if a_prime.abs() > 10.0 {
-            (v_axial / phi.sin()).powi(2)
+            (v_axial / s).powi(2)
         } else {
             v_axial * v_axial + v_tan * v_tan
         };
-        let torque = blades * element_torque(rho, w2, self.chord, cl, cd, phi, self.r, self.dr);
-        let thrust = blades * element_thrust(rho, w2, self.chord, cl, cd, phi, self.dr);
+        let dynamic = blades * 0.5 * rho * w2 * self.chord;
         ElementSolution {
             r: self.r,
             dr: self.dr,
@@ -512,8 +644,8 @@ impl Station {
             w2,
             cl,
             cd,
-            torque,
-            thrust,
+            torque: dynamic * tangential_coefficient(cl, cd, (s, c)) * self.r * self.dr,
+            thrust: dynamic * normal_coefficient(cl, cd, (s, c)) * self.dr,
             iterations: 0,
             converged: true,
         }
@@ -522,72 +654,144 @@ impl Station {
     /// The element without induction: `φ = atan2(v, ω r)`.
     fn free_stream(&self, p: &RotorParameters, inflow: &Inflow) -> ElementSolution {
         let phi = inflow.v.atan2(inflow.omega * self.r);
+        let (s, c) = phi.sin_cos();
         let alpha = phi - self.twist - inflow.pitch;
         let coefficients = p.polar.coefficients(alpha);
         self.loads(
             p.rho,
             f64::from(p.blades),
             inflow,
-            phi,
+            (phi, s, c),
             alpha,
             (0.0, 0.0),
             coefficients,
         )
     }
 
-    /// Solve the element at `inflow` (module docs: Ning's bracket, Brent's method).
-    fn solve(&self, p: &RotorParameters, inflow: &Inflow) -> ElementSolution {
+    /// Solve the element at `inflow` (module docs: Ning's bracket, Brent's method), with a
+    /// hint from the neighbouring element's solution to narrow the bracket first. Returns the
+    /// hint for the next element.
+    fn solve(
+        &self,
+        p: &RotorParameters,
+        inflow: &Inflow,
+        hint: Option<Hint>,
+    ) -> (ElementSolution, Option<Hint>) {
         if !(p.induction && inflow.v > 0.0 && inflow.omega > 0.0) {
-            return self.free_stream(p, inflow);
+            return (self.free_stream(p, inflow), None);
         }
-        let lambda_r = inflow.omega * self.r / inflow.v;
-        let residual = |phi: f64| self.trial(&p.polar, phi, inflow.pitch, lambda_r).residual;
+        let inv_lambda = inflow.v / (inflow.omega * self.r);
+        let polar = &p.polar;
+        let eval = |phi: f64| self.residual(polar, phi, inflow.pitch, inv_lambda);
+        let point = |phi: f64| {
+            let (fx, data) = eval(phi);
+            Point { x: phi, fx, data }
+        };
+        let end = |k: usize| {
+            let e = &self.ends[k];
+            let (fx, data) = self.residual_at(
+                polar,
+                e.phi,
+                (e.sin, e.cos),
+                e.loss,
+                inflow.pitch,
+                inv_lambda,
+            );
+            Point { x: e.phi, fx, data }
+        };
         let cap = u32::try_from(p.bem_max_iterations).unwrap_or(1).max(1);
         let mut evaluations = 2;
-        let lo = (PHI_EPSILON, residual(PHI_EPSILON));
-        let hi = (FRAC_PI_2, residual(FRAC_PI_2));
-        let (x0, x1) = if lo.1 * hi.1 <= 0.0 {
-            (lo, hi)
+        let lo = end(0);
+        let hi = end(1);
+        let (x0, x1) = if lo.fx * hi.fx <= 0.0 {
+            // The momentum/empirical region [ε, π/2]. Any sign change inside it is a root of
+            // Ning's first bracket: narrow it with the neighbour's solution (a guess of φ and a
+            // Newton step from it) before Brent's method.
+            let mut bracket = (lo, hi);
+            let narrow = |(x0, x1): &mut (Point<Trial>, Point<Trial>), g: Point<Trial>| {
+                if (g.fx < 0.0) == (x0.fx < 0.0) {
+                    *x0 = g;
+                } else {
+                    *x1 = g;
+                }
+            };
+            if let (Some(h), true) = (hint, lo.fx * hi.fx < 0.0) {
+                let guess = h.phi;
+                if guess > PHI_EPSILON && guess < FRAC_PI_2 && evaluations + 2 <= cap {
+                    let g = point(guess);
+                    narrow(&mut bracket, g);
+                    evaluations += 1;
+                    // A Newton step with the neighbour's slope, lengthened a little so that it
+                    // usually lands just past the root: the bracket is then a few per cent of
+                    // the step wide and Brent's method needs about two more evaluations.
+                    let step = -g.fx / h.slope;
+                    let next = guess
+                        + step * (1.0 + NEWTON_OVERSHOOT)
+                        + (2.0 * p.bem_tolerance).copysign(step);
+                    let (x0, x1) = (bracket.0.x, bracket.1.x);
+                    if g.fx != 0.0 && next > x0.min(x1) && next < x0.max(x1) {
+                        narrow(&mut bracket, point(next));
+                        evaluations += 1;
+                    }
+                }
+            }
+            bracket
         } else {
             evaluations += 2;
-            let brake_lo = (-FRAC_PI_4, residual(-FRAC_PI_4));
-            let brake_hi = (-PHI_EPSILON, residual(-PHI_EPSILON));
-            if brake_lo.1 < 0.0 && brake_hi.1 > 0.0 {
+            let brake_lo = end(2);
+            let brake_hi = end(3);
+            if brake_lo.fx < 0.0 && brake_hi.fx > 0.0 {
                 (brake_lo, brake_hi)
             } else {
                 evaluations += 1;
-                (hi, (PI - PHI_EPSILON, residual(PI - PHI_EPSILON)))
+                (hi, end(4))
             }
         };
         let tol = Tolerance {
             xtol: p.bem_tolerance,
             rtol: PHI_RTOL,
         };
-        match brent(residual, x0, x1, tol, cap.saturating_sub(evaluations)) {
+        match brent_with(eval, x0, x1, tol, cap.saturating_sub(evaluations)) {
             Ok(root) => {
-                let t = self.trial(&p.polar, root.x, inflow.pitch, lambda_r);
+                let t = root.data;
+                let kappa_p = t.kappa_p_cos / t.cos;
+                let a_prime = kappa_p / (1.0 - kappa_p);
                 let mut e = self.loads(
                     p.rho,
                     f64::from(p.blades),
                     inflow,
-                    root.x,
+                    (root.x, t.sin, t.cos),
                     root.x - self.twist - inflow.pitch,
-                    (t.a, t.a_prime),
+                    (t.a, a_prime),
                     (t.cl, t.cd),
                 );
                 e.iterations = evaluations + root.evaluations;
                 e.converged = root.converged && evaluations <= cap;
-                e
+                let slope = (root.fx - root.other.1) / (root.x - root.other.0);
+                let hint =
+                    (root.x > 0.0 && root.x < FRAC_PI_2 && slope.is_finite() && slope != 0.0)
+                        .then_some(Hint { phi: root.x, slope });
+                (e, hint)
             }
             Err(_) => {
                 // No bracket holds a sign change: no BEM solution exists at this element.
                 let mut e = self.free_stream(p, inflow);
                 e.iterations = evaluations;
                 e.converged = false;
-                e
+                (e, None)
             }
         }
     }
+}
+
+/// Tangential force coefficient `c_t = C_L sin φ − C_D cos φ` (drives the rotor).
+fn tangential_coefficient(cl: f64, cd: f64, (s, c): (f64, f64)) -> f64 {
+    cl * s - cd * c
+}
+
+/// Normal force coefficient `c_n = C_L cos φ + C_D sin φ` (along the shaft).
+fn normal_coefficient(cl: f64, cd: f64, (s, c): (f64, f64)) -> f64 {
+    cl * c + cd * s
 }
 
 impl RotorParameters {
@@ -701,31 +905,11 @@ impl RotorParameters {
         self.hub_radius + (f64::from(i) + 0.5) * self.element_width()
     }
 
-    fn station(&self, i: i32) -> Station {
-        let r = self.element_radius(i);
-        let b = f64::from(self.blades);
-        Station {
-            r,
-            dr: self.element_width(),
-            chord: self.chord(r),
-            twist: self.twist(r),
-            solidity: self.solidity(r),
-            tip: if self.tip_loss {
-                b * (self.radius - r) / (2.0 * r)
-            } else {
-                0.0
-            },
-            hub: if self.hub_loss && self.hub_radius > 0.0 {
-                b * (r - self.hub_radius) / (2.0 * self.hub_radius)
-            } else {
-                0.0
-            },
-        }
-    }
-
     /// Solve element `i` at `inflow`. The parameters and the inflow must be valid.
+    /// On its own, without the neighbour's hint that [`Rotor`] uses: the same solution to
+    /// within `bem_tolerance` in φ.
     pub fn solve_element(&self, i: i32, inflow: &Inflow) -> ElementSolution {
-        self.station(i).solve(self, inflow)
+        Station::new(self, i).solve(self, inflow, None).0
     }
 
     /// Every element's solution at `inflow`.
@@ -753,7 +937,9 @@ impl Rotor {
     pub fn new(params: RotorParameters) -> Result<Self, ValueError> {
         params.validate()?;
         Ok(Self {
-            stations: (0..params.n_elements).map(|i| params.station(i)).collect(),
+            stations: (0..params.n_elements)
+                .map(|i| Station::new(&params, i))
+                .collect(),
             params,
         })
     }
@@ -766,10 +952,15 @@ impl Rotor {
     /// Every element's solution at `inflow`; `Err` names an invalid input.
     pub fn elements(&self, inflow: &Inflow) -> Result<Vec<ElementSolution>, ValueError> {
         inflow.validate()?;
+        let mut hints = Hints::default();
         Ok(self
             .stations
             .iter()
-            .map(|s| s.solve(&self.params, inflow))
+            .map(|s| {
+                let (e, next) = s.solve(&self.params, inflow, hints.extrapolated());
+                hints.push(next);
+                e
+            })
             .collect())
     }
 
@@ -789,8 +980,10 @@ impl Rotor {
             iterations_max: 0,
             iterations_total: 0,
         };
+        let mut hints = Hints::default();
         for s in &self.stations {
-            let e = s.solve(&self.params, inflow);
+            let (e, next) = s.solve(&self.params, inflow, hints.extrapolated());
+            hints.push(next);
             out.torque += e.torque;
             out.thrust += e.thrust;
             out.converged &= e.converged;

@@ -8,13 +8,19 @@
 //! `(xtol + rtol |x|) / 2`, or an exact zero.
 #![forbid(unsafe_code)]
 
-/// A root found (or the best estimate when the evaluation cap was hit).
+/// A root found (or the best estimate when the evaluation cap was hit), with the data the
+/// function returned beside its value there.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Root {
+pub struct Root<T = ()> {
     /// The root estimate `x`.
     pub x: f64,
     /// `f(x)`.
     pub fx: f64,
+    /// What the function returned beside `f(x)`.
+    pub data: T,
+    /// The other end `(x, f(x))` of the final bracket (equal to the root when `f(x) = 0` was
+    /// hit at an end given): with the root, a secant slope of `f`.
+    pub other: (f64, f64),
     /// Evaluations of `f` made by [`brent`] (the two end values passed in are not counted).
     pub evaluations: u32,
     /// Whether the stopping rule was met within the evaluation cap.
@@ -53,6 +59,17 @@ pub struct Tolerance {
     pub rtol: f64,
 }
 
+/// A point `x` with `f(x)` and the data `f` returned beside it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point<T> {
+    /// The abscissa.
+    pub x: f64,
+    /// `f(x)`.
+    pub fx: f64,
+    /// The data `f` returned beside `f(x)`.
+    pub data: T,
+}
+
 /// Find a root of `f` in `[a, b]` given `fa = f(a)` and `fb = f(b)` of opposite signs (or one
 /// of them zero), with at most `max_evaluations` further evaluations of `f`.
 ///
@@ -65,69 +82,87 @@ pub fn brent(
     tol: Tolerance,
     max_evaluations: u32,
 ) -> Result<Root, NoBracket> {
-    let done = |x, fx, evaluations| {
-        Ok(Root {
-            x,
-            fx,
-            evaluations,
-            converged: true,
-        })
+    brent_with(
+        |x| (f(x), ()),
+        Point {
+            x: a,
+            fx: fa,
+            data: (),
+        },
+        Point {
+            x: b,
+            fx: fb,
+            data: (),
+        },
+        tol,
+        max_evaluations,
+    )
+}
+
+/// [`brent`] for a function that returns data beside its value (e.g. the quantities the value
+/// was computed from); the root comes back with the data of the evaluation there, so that
+/// nothing has to be evaluated again.
+pub fn brent_with<T: Copy>(
+    mut f: impl FnMut(f64) -> (f64, T),
+    a: Point<T>,
+    b: Point<T>,
+    tol: Tolerance,
+    max_evaluations: u32,
+) -> Result<Root<T>, NoBracket> {
+    let done = |p: Point<T>, other, evaluations, converged| Root {
+        x: p.x,
+        fx: p.fx,
+        data: p.data,
+        other,
+        evaluations,
+        converged,
     };
-    if fa == 0.0 {
-        return done(a, fa, 0);
+    if a.fx == 0.0 {
+        return Ok(done(a, (a.x, a.fx), 0, true));
     }
-    if fb == 0.0 {
-        return done(b, fb, 0);
+    if b.fx == 0.0 {
+        return Ok(done(b, (b.x, b.fx), 0, true));
     }
     // Both must be numbers of opposite sign (a NaN fails this test).
-    if !(fa * fb < 0.0) {
+    let opposite = a.fx * b.fx < 0.0;
+    if !opposite {
         return Err(NoBracket {
-            a: (a, fa),
-            b: (b, fb),
+            a: (a.x, a.fx),
+            b: (b.x, b.fx),
         });
     }
-    // xcur: the best estimate; xblk: the other end of the bracket; xpre: the previous estimate.
-    let (mut xpre, mut fpre, mut xcur, mut fcur) = (a, fa, b, fb);
-    let (mut xblk, mut fblk) = (0.0_f64, 0.0_f64);
+    // cur: the best estimate; blk: the other end of the bracket; pre: the previous estimate.
+    let (mut pre, mut cur, mut blk) = (a, b, a);
     let (mut spre, mut scur) = (0.0_f64, 0.0_f64);
     let mut evaluations = 0;
     loop {
-        if fpre != 0.0 && fcur != 0.0 && (fpre < 0.0) != (fcur < 0.0) {
-            xblk = xpre;
-            fblk = fpre;
-            spre = xcur - xpre;
+        if pre.fx != 0.0 && cur.fx != 0.0 && (pre.fx < 0.0) != (cur.fx < 0.0) {
+            blk = pre;
+            spre = cur.x - pre.x;
             scur = spre;
         }
-        if fblk.abs() < fcur.abs() {
-            xpre = xcur;
-            xcur = xblk;
-            xblk = xpre;
-            fpre = fcur;
-            fcur = fblk;
-            fblk = fpre;
+        if blk.fx.abs() < cur.fx.abs() {
+            pre = cur;
+            cur = blk;
+            blk = pre;
         }
-        let delta = 0.5 * (tol.xtol + tol.rtol * xcur.abs());
-        let sbis = 0.5 * (xblk - xcur);
-        if fcur == 0.0 || sbis.abs() < delta {
-            return done(xcur, fcur, evaluations);
+        let delta = 0.5 * (tol.xtol + tol.rtol * cur.x.abs());
+        let sbis = 0.5 * (blk.x - cur.x);
+        if cur.fx == 0.0 || sbis.abs() < delta {
+            return Ok(done(cur, (blk.x, blk.fx), evaluations, true));
         }
         if evaluations >= max_evaluations {
-            return Ok(Root {
-                x: xcur,
-                fx: fcur,
-                evaluations,
-                converged: false,
-            });
+            return Ok(done(cur, (blk.x, blk.fx), evaluations, false));
         }
-        if spre.abs() > delta && fcur.abs() < fpre.abs() {
-            let stry = if xpre == xblk {
+        if spre.abs() > delta && cur.fx.abs() < pre.fx.abs() {
+            let stry = if pre.x == blk.x {
                 // secant (linear interpolation)
-                -fcur * (xcur - xpre) / (fcur - fpre)
+                -cur.fx * (cur.x - pre.x) / (cur.fx - pre.fx)
             } else {
                 // inverse quadratic interpolation
-                let dpre = (fpre - fcur) / (xpre - xcur);
-                let dblk = (fblk - fcur) / (xblk - xcur);
-                -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+                let dpre = (pre.fx - cur.fx) / (pre.x - cur.x);
+                let dblk = (blk.fx - cur.fx) / (blk.x - cur.x);
+                -cur.fx * (blk.fx * dblk - pre.fx * dpre) / (dblk * dpre * (blk.fx - pre.fx))
             };
             if 2.0 * stry.abs() < spre.abs().min(3.0 * sbis.abs() - delta) {
                 // accept the interpolation
@@ -142,14 +177,14 @@ pub fn brent(
             spre = sbis;
             scur = sbis;
         }
-        xpre = xcur;
-        fpre = fcur;
-        if scur.abs() > delta {
-            xcur += scur;
+        pre = cur;
+        let x = if scur.abs() > delta {
+            cur.x + scur
         } else {
-            xcur += delta.copysign(sbis);
-        }
-        fcur = f(xcur);
+            cur.x + delta.copysign(sbis)
+        };
+        let (fx, data) = f(x);
+        cur = Point { x, fx, data };
         evaluations += 1;
     }
 }
@@ -203,6 +238,22 @@ mod tests {
             assert!((r.x - 1.0).abs() < 1e-12, "[{a}, {b}]: {r:?}");
             assert!(r.x >= a.min(b) && r.x <= a.max(b));
         }
+    }
+
+    #[test]
+    fn data_of_the_root_evaluation_comes_back_with_it() {
+        let f = |x: f64| (x * x - 2.0, 10.0 * x);
+        let p = |x: f64| Point {
+            x,
+            fx: f(x).0,
+            data: f(x).1,
+        };
+        let r = brent_with(f, p(0.0), p(2.0), TOL, 100).unwrap();
+        assert_eq!(r.data, 10.0 * r.x);
+        assert_eq!(r.fx, r.x * r.x - 2.0);
+        // The other end of the final bracket is within the tolerance and gives the slope 2 sqrt 2.
+        let slope = (r.fx - r.other.1) / (r.x - r.other.0);
+        assert!((slope - 2.0 * 2f64.sqrt()).abs() < 1e-3, "{slope}");
     }
 
     #[test]
