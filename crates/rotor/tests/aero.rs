@@ -298,3 +298,190 @@ fn below_rated_equilibrium_with_variable_speed_generator_is_stable() {
     let tsr = w * rotor.radius / v;
     assert!(tsr > 5.0 && tsr < 10.0, "tsr = {tsr}");
 }
+
+/// The classical BEM equations an element solution must satisfy (Hansen, *Aerodynamics of Wind
+/// Turbines*, ch. 6, with Prandtl's F): the flow angle from the induced velocities, and the
+/// axial and tangential momentum balances, in the momentum region (a ≤ 0.4).
+fn assert_momentum_balance(p: &RotorParameters, inflow: &Inflow, e: &rotor::aero::ElementSolution) {
+    let b = f64::from(p.blades);
+    let sigma = b * p.chord(e.r) / (2.0 * PI * e.r);
+    let (s, c) = e.phi.sin_cos();
+    let f_tip = 2.0 / PI * (-b * (p.radius - e.r) / (2.0 * e.r * s.abs())).exp().acos();
+    let cn = e.cl * c + e.cd * s;
+    let ct = e.cl * s - e.cd * c;
+    let flow = (inflow.v * (1.0 - e.a)).atan2(inflow.omega * e.r * (1.0 + e.a_prime));
+    assert!(
+        (flow - e.phi).abs() < 1e-7,
+        "r = {}: phi {} vs {}",
+        e.r,
+        e.phi,
+        flow
+    );
+    assert!(
+        e.a <= 0.4,
+        "r = {}: a = {} outside the momentum region",
+        e.r,
+        e.a
+    );
+    // a / (1 − a) = σ c_n / (4 F sin² φ),   a' / (1 + a') = σ c_t / (4 F sin φ cos φ)
+    let axial = sigma * cn / (4.0 * f_tip * s * s);
+    assert!(
+        (e.a / (1.0 - e.a) - axial).abs() < 1e-6 * (1.0 + axial.abs()),
+        "r = {}",
+        e.r
+    );
+    let tangential = sigma * ct / (4.0 * f_tip * s * c);
+    assert!(
+        (e.a_prime / (1.0 + e.a_prime) - tangential).abs() < 1e-6 * (1.0 + tangential.abs()),
+        "r = {}",
+        e.r
+    );
+    let alpha = e.phi - p.twist(e.r) - inflow.pitch;
+    assert!((e.alpha - alpha).abs() < 1e-12);
+}
+
+#[test]
+fn bem_solution_satisfies_the_momentum_equations_at_rated() {
+    let p = RotorParameters::default();
+    let inflow = rated();
+    for e in p.elements(&inflow).unwrap() {
+        assert!(e.converged);
+        assert_momentum_balance(&p, &inflow, &e);
+    }
+}
+
+/// High pitch, low wind, high speed: the relaxed fixed-point iteration used to settle on a
+/// zero-flow state (a → 1, a' → −1) there and report it as converged. Ning's method finds the
+/// real solution: the blade works as a propeller (negative torque and thrust), far from the
+/// zero-flow state (a < 0.2, a' > -0.5) and with the momentum balance met at every element.
+#[test]
+fn former_false_solutions_are_propeller_states_that_satisfy_momentum() {
+    let p = RotorParameters::default();
+    for (v, omega, pitch_deg) in [(4.0, 2.3, 15.0), (5.0, 1.95, 15.0), (4.0, 1.95, 10.0)] {
+        let inflow = Inflow {
+            v,
+            omega,
+            pitch: f64::to_radians(pitch_deg),
+        };
+        let l = p.loads(&inflow).unwrap();
+        assert!(
+            l.converged && l.torque < 0.0 && l.thrust < 0.0,
+            "{inflow:?}: {l:?}"
+        );
+        for e in p.elements(&inflow).unwrap() {
+            assert!(
+                e.a < 0.2 && e.a_prime > -0.5,
+                "{inflow:?}, r = {}: a = {}, a' = {}",
+                e.r,
+                e.a,
+                e.a_prime
+            );
+            assert_momentum_balance(&p, &inflow, &e);
+        }
+    }
+}
+
+#[test]
+fn buhl_correction_joins_momentum_theory_and_matches_buhls_thrust_curve() {
+    use rotor::aero::axial_induction_momentum;
+    for f in [1.0, 0.8, 0.5] {
+        // Continuous at kappa = 2/3, where momentum theory gives a = 0.4.
+        let below = axial_induction_momentum(2.0 / 3.0, f);
+        let above = axial_induction_momentum(2.0 / 3.0 + 1e-9, f);
+        assert!((below - 0.4).abs() < 1e-12);
+        assert!((above - below).abs() < 1e-6, "F = {f}: {below} vs {above}");
+        // Beyond it the local thrust coefficient C_T = 4 F kappa (1 - a)^2 follows Buhl's
+        // curve C_T = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2.
+        for kappa in [1.0, 2.0, 5.0, 20.0] {
+            let a = axial_induction_momentum(kappa, f);
+            let ct = 4.0 * f * kappa * (1.0 - a).powi(2);
+            let buhl = 8.0 / 9.0 + (4.0 * f - 40.0 / 9.0) * a + (50.0 / 9.0 - 4.0 * f) * a * a;
+            assert!(
+                (ct - buhl).abs() < 1e-9,
+                "F = {f}, kappa = {kappa}: {ct} vs {buhl}"
+            );
+            assert!(a > 0.4 && a < 1.0);
+        }
+    }
+}
+
+#[test]
+fn hub_loss_factor_and_its_effect() {
+    use rotor::aero::{prandtl_hub_loss, prandtl_tip_loss};
+    // F = (2/pi) acos(exp(-B (r - R_hub) / (2 R_hub |sin phi|))): 0 at the hub, -> 1 outboard.
+    assert_eq!(prandtl_hub_loss(3.0, 1.5, 1.5, 0.5), 0.0);
+    assert!(prandtl_hub_loss(3.0, 1.5, 10.0, 0.5) > 0.999_999);
+    let x: f64 = 3.0 * (2.0 - 1.5) / (2.0 * 1.5 * 0.3_f64.sin());
+    assert!((prandtl_hub_loss(3.0, 1.5, 2.0, 0.3) - 2.0 / PI * (-x).exp().acos()).abs() < 1e-15);
+    assert_eq!(prandtl_hub_loss(3.0, 0.0, 2.0, 0.3), 1.0);
+    // The tip factor is symmetric in phi (|sin phi|, as Ning writes it).
+    assert_eq!(
+        prandtl_tip_loss(3.0, 38.5, 30.0, -0.2),
+        prandtl_tip_loss(3.0, 38.5, 30.0, 0.2)
+    );
+    // Hub loss reduces the load of the root elements only.
+    let with = RotorParameters {
+        hub_loss: true,
+        ..Default::default()
+    };
+    let plain = RotorParameters::default().elements(&rated()).unwrap();
+    let hub = with.elements(&rated()).unwrap();
+    assert!(hub[0].torque < plain[0].torque);
+    let last = plain.len() - 1;
+    assert!((hub[last].torque / plain[last].torque - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn neighbour_hints_do_not_change_the_solution() {
+    // `elements` narrows each bracket with the previous elements' solutions; `solve_element`
+    // solves each element alone from Ning's brackets. Both find the same root to bem_tolerance.
+    let p = RotorParameters::default();
+    for inflow in [
+        rated(),
+        Inflow {
+            v: 18.0,
+            omega: 1.95,
+            pitch: 0.26,
+        },
+        Inflow {
+            v: 4.0,
+            omega: 2.3,
+            pitch: 0.26,
+        },
+    ] {
+        for (i, e) in p.elements(&inflow).unwrap().iter().enumerate() {
+            let alone = p.solve_element(i as i32, &inflow);
+            assert!(
+                (alone.phi - e.phi).abs() < 2.0 * p.bem_tolerance,
+                "{inflow:?}, {i}"
+            );
+            assert!((alone.torque - e.torque).abs() < 1e-5 * (1.0 + e.torque.abs()));
+        }
+    }
+}
+
+#[test]
+fn residual_evaluations_stay_few_over_the_operating_range() {
+    // CCBlade takes 12-20 residual evaluations per element on this rotor.
+    let p = RotorParameters::default();
+    for v in [4.0, 8.0, 11.5, 18.0, 25.0] {
+        for omega in [0.8, 1.95, 2.3] {
+            for pitch_deg in [0.0, 10.0, 25.0] {
+                let l = p
+                    .loads(&Inflow {
+                        v,
+                        omega,
+                        pitch: f64::to_radians(pitch_deg),
+                    })
+                    .unwrap();
+                assert!(l.converged, "v {v}, omega {omega}, pitch {pitch_deg}");
+                let mean = f64::from(l.iterations_total) / f64::from(p.n_elements);
+                assert!(
+                    mean < 12.0 && l.iterations_max <= 40,
+                    "v {v}, omega {omega}, pitch {pitch_deg}: {mean}, {}",
+                    l.iterations_max
+                );
+            }
+        }
+    }
+}

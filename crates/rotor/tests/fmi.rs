@@ -155,3 +155,72 @@ fn fmu_state_through_the_layer() {
     inst.get_real(&[vr(Var::Q1)], &mut q2).unwrap();
     assert_eq!(q, q2);
 }
+
+#[test]
+fn inputs_are_solved_once_on_the_first_read_and_equal_an_eager_evaluation() {
+    let mut m = RotorFmu::new();
+    m.initialize(0.0).unwrap();
+    let p = *m.parameters();
+    for (k, (v, omega, pitch)) in [(8.0, 1.3, 0.0), (14.0, 1.95, 0.1), (4.0, 2.3, 0.26)]
+        .into_iter()
+        .enumerate()
+    {
+        m.set_real(vr(Var::V), v).unwrap();
+        m.set_real(vr(Var::Omega), omega).unwrap();
+        m.set_real(vr(Var::Pitch), pitch).unwrap();
+        assert!(!m.loads_cached(), "setting inputs must not solve the rotor");
+        m.do_step(k as f64 * 0.01, 0.01).unwrap();
+        let q1 = m.get_real(vr(Var::Q1)).unwrap();
+        assert!(m.loads_cached(), "the first read solves the rotor");
+        let eager = p.loads(&Inflow { v, omega, pitch }).unwrap();
+        assert_eq!(q1.to_bits(), eager.torque.to_bits());
+        assert_eq!(m.get_real(vr(Var::Thrust)).unwrap(), eager.thrust);
+        assert_eq!(m.get_real(vr(Var::PAero)).unwrap(), eager.power);
+        assert_eq!(
+            m.get_integer(vr(Var::BemEvaluations)).unwrap() as u32,
+            eager.iterations_total
+        );
+    }
+    // A parameter change drops the cache too, and the new value is used.
+    m.set_real(vr(Var::Rho), 1.0).unwrap();
+    assert!(!m.loads_cached());
+    let eager = RotorParameters { rho: 1.0, ..p }.loads(m.inflow()).unwrap();
+    assert_eq!(m.get_real(vr(Var::Q1)).unwrap(), eager.torque);
+}
+
+#[test]
+fn fmu_state_replays_bit_for_bit() {
+    let mut inst = instance();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.set_boolean(&[vr(Var::HubLoss)], &[1]).unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let outs = [vr(Var::Q1), vr(Var::PAero), vr(Var::Thrust), vr(Var::Tsr)];
+    let mut run = |inst: &mut Instance<RotorFmu>, from: usize, to: usize| {
+        let mut trace = vec![];
+        for k in from..to {
+            let x = k as f64;
+            inst.set_real(
+                &[vr(Var::V), vr(Var::Omega), vr(Var::Pitch)],
+                &[8.0 + 0.3 * x, 1.2 + 0.05 * x, 0.01 * x],
+            )
+            .unwrap();
+            inst.do_step(0.1 * x, 0.1).unwrap();
+            let mut y = [0.0; 4];
+            inst.get_real(&outs, &mut y).unwrap();
+            trace.push(y.map(f64::to_bits));
+        }
+        trace
+    };
+    run(&mut inst, 0, 5);
+    // Saved after a read (loads cached) and serialized: the copy has no cache.
+    let addr = inst.register(inst.snapshot()) as usize;
+    let bytes = inst.serialize_snapshot(addr).unwrap();
+    let first = run(&mut inst, 5, 15);
+    inst.restore(addr).unwrap();
+    assert_eq!(run(&mut inst, 5, 15), first);
+    let snap = inst.deserialize_snapshot(&bytes).unwrap();
+    let addr2 = inst.register(snap) as usize;
+    inst.restore(addr2).unwrap();
+    assert_eq!(run(&mut inst, 5, 15), first);
+}
