@@ -196,7 +196,7 @@ fn fmu_state_replays_bit_for_bit() {
     inst.set_boolean(&[vr(Var::HubLoss)], &[1]).unwrap();
     inst.exit_initialization_mode().unwrap();
     let outs = [vr(Var::Q1), vr(Var::PAero), vr(Var::Thrust), vr(Var::Tsr)];
-    let mut run = |inst: &mut Instance<RotorFmu>, from: usize, to: usize| {
+    let run = |inst: &mut Instance<RotorFmu>, from: usize, to: usize| {
         let mut trace = vec![];
         for k in from..to {
             let x = k as f64;
