@@ -1,5 +1,7 @@
 //! Figures of the BEM rotor: µs per rotor evaluation and residual evaluations per element.
 //! Run with `cargo bench -p rotor --bench bem`. Prints figures; asserts nothing on time.
+//! Wall clock and on-CPU time are both printed: on a shared machine the first counts the time
+//! other processes hold the core, the second does not (it still feels their cache traffic).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -9,9 +11,20 @@ use rotor::aero::{Inflow, Rotor, RotorParameters};
 use rotor::fmi2::table::Var;
 use rotor::fmi2::RotorFmu;
 
+/// Time this thread has spent on a CPU, in ns (`/proc/thread-self/schedstat`, Linux): unlike
+/// the wall clock it does not count the time other processes hold the cores.
+fn cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
 /// Best of 7 runs of `reps` calls (scaled down by `BEM_BENCH_SCALE`, e.g. 100 under
-/// callgrind), in µs per call.
-fn best_us(reps: u32, mut f: impl FnMut()) -> f64 {
+/// callgrind): `(wall clock, on-CPU time)` in µs per call.
+fn best_us(reps: u32, mut f: impl FnMut()) -> (f64, f64) {
     let scale = std::env::var("BEM_BENCH_SCALE")
         .ok()
         .and_then(|s| s.parse::<u32>().ok())
@@ -19,15 +32,19 @@ fn best_us(reps: u32, mut f: impl FnMut()) -> f64 {
         .max(1);
     let reps = (reps / scale).max(1);
     f();
-    let mut best = f64::INFINITY;
+    let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..7 {
+        let c0 = cpu_ns();
         let start = Instant::now();
         for _ in 0..reps {
             f();
         }
-        best = best.min(start.elapsed().as_secs_f64() * 1e6 / f64::from(reps));
+        wall = wall.min(start.elapsed().as_secs_f64() * 1e6 / f64::from(reps));
+        if let (Some(c0), Some(c1)) = (c0, cpu_ns()) {
+            cpu = cpu.min((c1 - c0) as f64 * 1e-3 / f64::from(reps));
+        }
     }
-    best
+    (wall, cpu)
 }
 
 fn main() {
@@ -51,11 +68,11 @@ fn main() {
                 pitch: f64::to_radians(pitch_deg),
             };
             let l = rotor.loads(&inflow).expect("valid inflow");
-            let us = best_us(20_000, || {
+            let (wall, cpu) = best_us(20_000, || {
                 black_box(rotor.loads(black_box(&inflow)).expect("valid inflow"));
             });
             println!(
-                "  {name}: {us:6.2} µs/evaluation, {:5.2} residual evaluations/element (max {}), converged {}",
+                "  {name}: {wall:6.2} µs wall, {cpu:6.2} µs on CPU per evaluation, {:5.2} residual evaluations/element (max {}), converged {}",
                 f64::from(l.iterations_total) / f64::from(n),
                 l.iterations_max,
                 l.converged
@@ -69,10 +86,12 @@ fn main() {
         omega: 1.95,
         pitch: 0.0,
     };
-    let us = best_us(20_000, || {
+    let (wall, cpu) = best_us(20_000, || {
         black_box(params.loads(black_box(&inflow)).expect("valid"));
     });
-    println!("RotorParameters::loads (lays out the 40 elements each call): {us:6.2} µs");
+    println!(
+        "RotorParameters::loads (lays out the 40 elements each call): {wall:6.2} µs wall, {cpu:6.2} µs on CPU"
+    );
 
     // One co-simulation step of Rotor.fmu through the Model trait: set the three inputs, step,
     // read Q1 (one rotor solve, lazily at the read), then read P_aero and thrust (cached).
@@ -80,7 +99,7 @@ fn main() {
     m.initialize(0.0).expect("initialize");
     let mut t = 0.0;
     let mut k = 0u32;
-    let us = best_us(20_000, || {
+    let (wall, cpu) = best_us(20_000, || {
         k = k.wrapping_add(1);
         let w = 1.9 + 1e-6 * f64::from(k % 1000);
         m.set_real(Var::V as u32, 11.5).expect("v");
@@ -92,5 +111,7 @@ fn main() {
         black_box(m.get_real(Var::PAero as u32).expect("P_aero"));
         black_box(m.get_real(Var::Thrust as u32).expect("thrust"));
     });
-    println!("RotorFmu step (3 set_real, do_step, 3 get_real) near rated: {us:6.2} µs");
+    println!(
+        "RotorFmu step (3 set_real, do_step, 3 get_real) near rated: {wall:6.2} µs wall, {cpu:6.2} µs on CPU"
+    );
 }

@@ -132,37 +132,44 @@ pub fn brent_with<T: Copy>(
         });
     }
     // cur: the best estimate; blk: the other end of the bracket; pre: the previous estimate.
-    let (mut pre, mut cur, mut blk) = (a, b, a);
+    // Their data live in three slots and move by index: (x, f(x)) are copied, T is not.
+    let mut data = [a.data, b.data, a.data];
+    let (mut xpre, mut fpre, mut ipre) = (a.x, a.fx, 0);
+    let (mut xcur, mut fcur, mut icur) = (b.x, b.fx, 1);
+    let (mut xblk, mut fblk, mut iblk) = (a.x, a.fx, 0);
     let (mut spre, mut scur) = (0.0_f64, 0.0_f64);
     let mut evaluations = 0;
     loop {
-        if pre.fx != 0.0 && cur.fx != 0.0 && (pre.fx < 0.0) != (cur.fx < 0.0) {
-            blk = pre;
-            spre = cur.x - pre.x;
+        if fpre != 0.0 && fcur != 0.0 && (fpre < 0.0) != (fcur < 0.0) {
+            (xblk, fblk, iblk) = (xpre, fpre, ipre);
+            spre = xcur - xpre;
             scur = spre;
         }
-        if blk.fx.abs() < cur.fx.abs() {
-            pre = cur;
-            cur = blk;
-            blk = pre;
+        if fblk.abs() < fcur.abs() {
+            (xpre, fpre, ipre) = (xcur, fcur, icur);
+            (xcur, fcur, icur) = (xblk, fblk, iblk);
+            (xblk, fblk, iblk) = (xpre, fpre, ipre);
         }
-        let delta = 0.5 * (tol.xtol + tol.rtol * cur.x.abs());
-        let sbis = 0.5 * (blk.x - cur.x);
-        if cur.fx == 0.0 || sbis.abs() < delta {
-            return Ok(done(cur, (blk.x, blk.fx), evaluations, true));
+        let delta = 0.5 * (tol.xtol + tol.rtol * xcur.abs());
+        let sbis = 0.5 * (xblk - xcur);
+        let converged = fcur == 0.0 || sbis.abs() < delta;
+        if converged || evaluations >= max_evaluations {
+            let root = Point {
+                x: xcur,
+                fx: fcur,
+                data: data[icur],
+            };
+            return Ok(done(root, (xblk, fblk), evaluations, converged));
         }
-        if evaluations >= max_evaluations {
-            return Ok(done(cur, (blk.x, blk.fx), evaluations, false));
-        }
-        if spre.abs() > delta && cur.fx.abs() < pre.fx.abs() {
-            let stry = if pre.x == blk.x {
+        if spre.abs() > delta && fcur.abs() < fpre.abs() {
+            let stry = if xpre == xblk {
                 // secant (linear interpolation)
-                -cur.fx * (cur.x - pre.x) / (cur.fx - pre.fx)
+                -fcur * (xcur - xpre) / (fcur - fpre)
             } else {
                 // inverse quadratic interpolation
-                let dpre = (pre.fx - cur.fx) / (pre.x - cur.x);
-                let dblk = (blk.fx - cur.fx) / (blk.x - cur.x);
-                -cur.fx * (blk.fx * dblk - pre.fx * dpre) / (dblk * dpre * (blk.fx - pre.fx))
+                let dpre = (fpre - fcur) / (xpre - xcur);
+                let dblk = (fblk - fcur) / (xblk - xcur);
+                -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
             };
             if 2.0 * stry.abs() < spre.abs().min(3.0 * sbis.abs() - delta) {
                 // accept the interpolation
@@ -177,14 +184,18 @@ pub fn brent_with<T: Copy>(
             spre = sbis;
             scur = sbis;
         }
-        pre = cur;
-        let x = if scur.abs() > delta {
-            cur.x + scur
+        (xpre, fpre, ipre) = (xcur, fcur, icur);
+        xcur = if scur.abs() > delta {
+            xcur + scur
         } else {
-            cur.x + delta.copysign(sbis)
+            xcur + delta.copysign(sbis)
         };
-        let (fx, data) = f(x);
-        cur = Point { x, fx, data };
+        // The slot neither pre (the old cur) nor blk uses; they differ here, as blk and cur
+        // always hold different points after the swap above.
+        icur = 3 - ipre - iblk;
+        let (fx, d) = f(xcur);
+        fcur = fx;
+        data[icur] = d;
         evaluations += 1;
     }
 }
