@@ -10,8 +10,9 @@ Like with like: the FMU sums midpoint elements, Q1 = B sum Tp(r_i) r_i dr and
 thrust = B sum Np(r_i) dr, while CCBlade's ``evaluate`` integrates Np, Tp with a trapezoid over
 [R_hub, r_1 ... r_n, R_tip] that forces zero load at hub and tip. So CCBlade's own per-station
 loads (``distributedAeroLoads``: its BEM solution) are summed here with the FMU's midpoint rule;
-what is compared is the BEM solution, not two quadratures. Q1 must agree within 0.5 % of rated
-torque (768.7 kN.m) and thrust within 0.5 % of CCBlade's thrust at the rated point.
+what is compared is the BEM solution, not two quadratures (at the rated point the two
+quadratures of the same loads are 0.62 % of rated torque apart). Q1 must agree within 0.5 % of
+rated torque (768.7 kN.m) and thrust within 0.5 % of CCBlade's thrust at the rated point.
 """
 
 from __future__ import annotations
@@ -184,3 +185,29 @@ def test_former_false_solutions_now_give_ccblade_torque(comparison):
     for point, ours, q, _ in rows:
         if point in HIGH_PITCH_LOW_WIND:
             assert abs(ours["Q1"] - q) < 1e-3 * max(abs(q), 0.01 * RATED_TORQUE), (point, ours, q)
+
+
+def test_ccblade_integral_is_its_trapezoid_of_the_same_station_loads():
+    """CCBlade's own rotor torque and thrust are the trapezoid of the per-station loads read
+    above, with zero load added at hub and tip: so those loads (units, rpm, degrees) are read
+    right, and the two quadratures differ by more than the comparison's bound."""
+    fmu = RotorSlave({"induction": True, "tip_loss": True, "hub_loss": False})
+    try:
+        rotor, r, dr, B = ccblade_for(fmu, False)
+        r_full = np.r_[fmu.real("hub_radius"), r, fmu.real("R")]
+        v, w, p = RATED
+        out = rotor.evaluate([v], [w * 30.0 / math.pi], [p], coefficients=False)
+        out = out[0] if isinstance(out, tuple) else out
+        with np.errstate(all="ignore"):
+            loads, _ = rotor.distributedAeroLoads(v, w * 30.0 / math.pi, p, 0.0)
+        tp = np.r_[0.0, loads["Tp"], 0.0]
+        n_p = np.r_[0.0, loads["Np"], 0.0]
+        q_trapezoid = B * float(np.sum(0.5 * (tp[1:] * r_full[1:] + tp[:-1] * r_full[:-1])
+                                       * np.diff(r_full)))
+        t_trapezoid = B * float(np.sum(0.5 * (n_p[1:] + n_p[:-1]) * np.diff(r_full)))
+        assert out["Q"][0] == pytest.approx(q_trapezoid, rel=1e-9)
+        assert out["T"][0] == pytest.approx(t_trapezoid, rel=1e-9)
+        q_mid, _ = ccblade_midpoint(rotor, r, dr, B, v, w, p)
+        assert abs(q_mid - q_trapezoid) > 5e-3 * RATED_TORQUE
+    finally:
+        fmu.close()
