@@ -64,6 +64,8 @@
 //!   that forces zero load at hub and tip; this model sums midpoint elements (see above);
 //! - polars: CCBlade fits a smoothing bicubic spline to tabulated data; this model evaluates
 //!   its analytic [`Polar`] exactly.
+//! - inside `[ε, π/2]` the bracket is narrowed with the neighbouring elements' solutions before
+//!   Brent's method (see above); where that bracket holds a single root it is the same root.
 //!
 //! # Blade geometry and polar (an approximation, not a real blade)
 //! - Chord: linear taper `c(r) = chord_scale · (chord_root + (chord_tip − chord_root)(r − r_hub)
