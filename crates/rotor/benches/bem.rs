@@ -1,0 +1,117 @@
+//! Figures of the BEM rotor: µs per rotor evaluation and residual evaluations per element.
+//! Run with `cargo bench -p rotor --bench bem`. Prints figures; asserts nothing on time.
+//! Wall clock and on-CPU time are both printed: on a shared machine the first counts the time
+//! other processes hold the core, the second does not (it still feels their cache traffic).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use fmi_layer::Model;
+use rotor::aero::{Inflow, Rotor, RotorParameters};
+use rotor::fmi2::table::Var;
+use rotor::fmi2::RotorFmu;
+
+/// Time this thread has spent on a CPU, in ns (`/proc/thread-self/schedstat`, Linux): unlike
+/// the wall clock it does not count the time other processes hold the cores.
+fn cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Best of 7 runs of `reps` calls (scaled down by `BEM_BENCH_SCALE`, e.g. 100 under
+/// callgrind): `(wall clock, on-CPU time)` in µs per call.
+fn best_us(reps: u32, mut f: impl FnMut()) -> (f64, f64) {
+    let scale = std::env::var("BEM_BENCH_SCALE")
+        .ok()
+        .and_then(|s| s.parse::<u32>().ok())
+        .unwrap_or(1)
+        .max(1);
+    let reps = (reps / scale).max(1);
+    f();
+    let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..7 {
+        let c0 = cpu_ns();
+        let start = Instant::now();
+        for _ in 0..reps {
+            f();
+        }
+        wall = wall.min(start.elapsed().as_secs_f64() * 1e6 / f64::from(reps));
+        if let (Some(c0), Some(c1)) = (c0, cpu_ns()) {
+            cpu = cpu.min((c1 - c0) as f64 * 1e-3 / f64::from(reps));
+        }
+    }
+    (wall, cpu)
+}
+
+fn main() {
+    let points = [
+        ("below rated  v = 8, w = 1.36, pitch 0  ", 8.0, 1.36, 0.0),
+        ("rated        v = 11.5, w = 1.95, pitch 0", 11.5, 1.95, 0.0),
+        ("above rated  v = 18, w = 1.95, pitch 15", 18.0, 1.95, 15.0),
+        ("high pitch   v = 4, w = 2.3, pitch 15   ", 4.0, 2.3, 15.0),
+    ];
+    for n in [40, 100] {
+        let params = RotorParameters {
+            n_elements: n,
+            ..Default::default()
+        };
+        let rotor = Rotor::new(params).expect("valid parameters");
+        println!("Rotor::loads, {n} elements, best of 7 runs");
+        for (name, v, omega, pitch_deg) in points {
+            let inflow = Inflow {
+                v,
+                omega,
+                pitch: f64::to_radians(pitch_deg),
+            };
+            let l = rotor.loads(&inflow).expect("valid inflow");
+            let (wall, cpu) = best_us(20_000, || {
+                black_box(rotor.loads(black_box(&inflow)).expect("valid inflow"));
+            });
+            println!(
+                "  {name}: {wall:6.2} µs wall, {cpu:6.2} µs on CPU per evaluation, {:5.2} residual evaluations/element (max {}), converged {}",
+                f64::from(l.iterations_total) / f64::from(n),
+                l.iterations_max,
+                l.converged
+            );
+        }
+    }
+
+    let params = RotorParameters::default();
+    let inflow = Inflow {
+        v: 11.5,
+        omega: 1.95,
+        pitch: 0.0,
+    };
+    let (wall, cpu) = best_us(20_000, || {
+        black_box(params.loads(black_box(&inflow)).expect("valid"));
+    });
+    println!(
+        "RotorParameters::loads (lays out the 40 elements each call): {wall:6.2} µs wall, {cpu:6.2} µs on CPU"
+    );
+
+    // One co-simulation step of Rotor.fmu through the Model trait: set the three inputs, step,
+    // read Q1 (one rotor solve, lazily at the read), then read P_aero and thrust (cached).
+    let mut m = RotorFmu::new();
+    m.initialize(0.0).expect("initialize");
+    let mut t = 0.0;
+    let mut k = 0u32;
+    let (wall, cpu) = best_us(20_000, || {
+        k = k.wrapping_add(1);
+        let w = 1.9 + 1e-6 * f64::from(k % 1000);
+        m.set_real(Var::V as u32, 11.5).expect("v");
+        m.set_real(Var::Omega as u32, w).expect("omega");
+        m.set_real(Var::Pitch as u32, 0.0).expect("pitch");
+        m.do_step(t, 0.01).expect("step");
+        t += 0.01;
+        black_box(m.get_real(Var::Q1 as u32).expect("Q1"));
+        black_box(m.get_real(Var::PAero as u32).expect("P_aero"));
+        black_box(m.get_real(Var::Thrust as u32).expect("thrust"));
+    });
+    println!(
+        "RotorFmu step (3 set_real, do_step, 3 get_real) near rated: {wall:6.2} µs wall, {cpu:6.2} µs on CPU"
+    );
+}
