@@ -171,7 +171,11 @@ def simulate_libcosim(directory, osp_file, values, v_steps, h, channels, extra):
     for k in range(n):
         manip.slave_real_values(wi, [wr], [float(v_steps[k])])
         if not ex.step():
-            raise CaseError(f"libcosim step {k} (t = {k * h:.2f} s) failed")
+            from libcosimpy._internal import get_last_error_message
+
+            raise CaseError(
+                f"libcosim step {k} (t = {k * h:.2f} s) failed: {get_last_error_message()}"
+            )
         for i, (rs, names) in groups.items():
             for name, value in zip(names, obs.last_real_values(i, rs), strict=True):
                 record[name][k] = value
@@ -230,6 +234,10 @@ def run_case(case, bundle: Bundle, keep_series: bool | None = None) -> tuple[dic
         t_wind, u_wind = wind.hub_wind(
             case.wind_speed, w["turbulence_class"], case.seed, n_total * h, w["dt"], w["hub_height"]
         )
+        # The Gaussian turbulence model allows a negative longitudinal speed when sigma_1 is
+        # a large part of the mean (class A at 4 m/s: TI 34 %); Rotor.fmu's input v has the
+        # minimum 0, so the wind is clipped there and the clipped time is reported.
+        u_wind = np.maximum(u_wind, 0.0)
         # libcosim: the wind set before step k (from t_k = k h) acts in that step.
         v_steps = wind.sample(t_wind, u_wind, np.arange(n_total) * h)
         channels = list(s["channels"])
@@ -310,6 +318,8 @@ def post_process(kept: dict, v: np.ndarray, h: float, s: dict, scalars: dict) ->
     out["wind_mean"] = ws["mean"]
     out["wind_std"] = ws["std"]
     out["wind_ti"] = ws["std"] / ws["mean"] if ws["mean"] else math.nan
+    out["wind_min"] = ws["min"]
+    out["wind_clipped_s"] = float(np.count_nonzero(v <= 0.0) * h)
     for c, x in kept.items():
         for k, val in fatigue.statistics(x).items():
             out[f"{k}_{short(c)}"] = val

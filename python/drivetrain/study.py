@@ -316,15 +316,17 @@ def parse_study(text: str, fmu_dir=None, origin: str = "<study>") -> Study:
     base = SYSTEMS[sys_name]
     overrides = {}
     for f in dataclasses.fields(SystemSpec):
-        if f.name != "name" and f.name in s.data:
-            value = s.get(f.name)
-            if not isinstance(value, type(getattr(base, f.name))) or isinstance(value, bool):
-                if not (f.type in ("float",) and _is_number(value)):
-                    raise StudyError(
-                        f"system.{f.name}: expected {type(getattr(base, f.name)).__name__}, "
-                        f"got {value!r}"
-                    )
-            overrides[f.name] = value
+        if f.name == "name" or f.name not in s.data:
+            continue
+        value = s.get(f.name)
+        if isinstance(getattr(base, f.name), str):
+            if not isinstance(value, str) or not value:
+                raise StudyError(f"system.{f.name}: expected a non-empty string, got {value!r}")
+        elif not _is_number(value) or not value > 0:
+            raise StudyError(f"system.{f.name}: expected a number > 0, got {value!r}")
+        else:
+            value = float(value)
+        overrides[f.name] = value
     system = dataclasses.replace(base, **overrides)
     master = s.string("master", "libcosim", choices=["libcosim", "fmpy"])
     s.done()
