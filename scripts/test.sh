@@ -17,6 +17,10 @@ cargo test --workspace --release
 echo "== pytest"
 ./scripts/venv.sh
 .venv/bin/python -m pytest tests/python -q
+echo "== python/ (study package): ruff format, ruff check, pytest"
+.venv/bin/ruff format --check python
+.venv/bin/ruff check python
+.venv/bin/python -m pytest python/tests -q
 echo "== paper figures on a short horizon"
 figs=$(mktemp -d)
 .venv/bin/python examples/paper_figures.py --stop-time 0.2 --out "$figs"

@@ -34,13 +34,17 @@ def main(argv=None) -> int:
     g = r.add_mutually_exclusive_group()
     g.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler")
     g.add_argument("--serial", action="store_true", help="run in this process, without Dask")
-    r.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: cores)")
+    r.add_argument(
+        "--workers", type=int, default=None, help="LocalCluster workers (default: cores)"
+    )
     r.add_argument("--retry-failed", action="store_true", help="re-run cases recorded as failed")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     o = sub.add_parser("report", help="lifetime tables and plots of a results folder")
     o.add_argument("results")
-    o.add_argument("--out", default=None, help="folder of tables and figures (default RESULTS/report)")
+    o.add_argument(
+        "--out", default=None, help="folder of tables and figures (default RESULTS/report)"
+    )
 
     args = p.parse_args(argv)
     try:

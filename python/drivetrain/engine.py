@@ -110,7 +110,9 @@ def run_study(
     pending = [
         c for c in cases if c.case_id not in done or (retry_failed and done[c.case_id] != "ok")
     ]
-    summary = Summary(total=len(cases), skipped=len(cases) - len(pending), ran=0, failed=0, wall_s=0)
+    summary = Summary(
+        total=len(cases), skipped=len(cases) - len(pending), ran=0, failed=0, wall_s=0
+    )
     bundle = Bundle.from_dir(fmu_dir or default_fmu_dir(), study.system, study.master)
     bar = _Progress(len(pending), progress)
 

@@ -98,7 +98,8 @@ def statistics(x: np.ndarray) -> dict[str, float]:
 
 
 def rayleigh_cdf(v: np.ndarray | float, v_ave: float) -> np.ndarray:
-    """IEC 61400-1 Rayleigh distribution of the 10-min mean, P(V < v) = 1 - exp(-pi/4 (v/V_ave)^2)."""
+    """IEC 61400-1 Rayleigh distribution of the 10-min mean wind speed at hub height,
+    P(V < v) = 1 - exp(-pi/4 (v/V_ave)^2)."""
     v = np.maximum(np.asarray(v, dtype=float), 0.0)
     return 1.0 - np.exp(-math.pi / 4.0 * (v / v_ave) ** 2)
 

@@ -51,7 +51,12 @@ def lifetime(study: Study, df: pd.DataFrame) -> tuple[pd.DataFrame, dict[str, di
                 col = f"del_{s}_m{m:g}"
                 row[f"lifetime_{col}"] = (
                     fatigue.lifetime_del(
-                        p, [b[col].to_numpy() for b in per_bin], study.length, life_s, m, study.n_ref
+                        p,
+                        [b[col].to_numpy() for b in per_bin],
+                        study.length,
+                        life_s,
+                        m,
+                        study.n_ref,
                     )
                     if len(mine)
                     else np.nan
@@ -61,7 +66,9 @@ def lifetime(study: Study, df: pd.DataFrame) -> tuple[pd.DataFrame, dict[str, di
             t = fatigue.lifetime_ldd(
                 p, [list(b["ldd_time_s"]) for b in per_bin], study.length, life_s
             )
-            r = fatigue.lifetime_ldd(p, [list(b["ldd_revs"]) for b in per_bin], study.length, life_s)
+            r = fatigue.lifetime_ldd(
+                p, [list(b["ldd_revs"]) for b in per_bin], study.length, life_s
+            )
             ldds[label] = {"time_h": t / 3600.0, "revs": r, "coverage": float(np.sum(p))}
     return pd.DataFrame(rows), ldds
 

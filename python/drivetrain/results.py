@@ -1,4 +1,4 @@
-"""The results folder of a study: one Parquet file per case, written atomically, and the study table.
+"""The results folder of a study: a Parquet file per case, written atomically; the study table.
 
 Layout of ``RESULTS/``::
 
@@ -65,7 +65,9 @@ class ResultStore:
         """Write one case: its series first (if any), then its row; each atomically."""
         if series is not None:
             _atomic_write_table(pa.table(series), self.series_dir / f"{row['case_id']}.parquet")
-        _atomic_write_table(pa.Table.from_pylist([row]), self.cases_dir / f"{row['case_id']}.parquet")
+        _atomic_write_table(
+            pa.Table.from_pylist([row]), self.cases_dir / f"{row['case_id']}.parquet"
+        )
 
     def read_series(self, case_id: str):
         """The time series of a case as a pyarrow Table."""

@@ -9,6 +9,7 @@ initialization; the FMU's log message is kept as the case's error.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import pathlib
@@ -77,10 +78,8 @@ def preflight(directory: pathlib.Path, osp_file: pathlib.Path, values: dict) -> 
         messages = []
 
         def log(env, name, status, category, message, messages=messages):
-            try:
+            with contextlib.suppress(Exception):  # never raise into the FMU
                 messages.append((message or b"").decode("utf-8", "replace"))
-            except Exception:  # never raise into the FMU
-                pass
 
         callbacks = fmi2CallbackFunctions()
         logger = fmi2CallbackLoggerTYPE(log)
@@ -117,10 +116,8 @@ def preflight(directory: pathlib.Path, osp_file: pathlib.Path, values: dict) -> 
                     f"{comp}: initialization failed: {'; '.join(messages) or e}"
                 ) from None
         finally:
-            try:
+            with contextlib.suppress(Exception):  # after a failed initialization
                 slave.terminate()
-            except Exception:
-                pass
             slave.freeInstance()
         del logger
 
@@ -210,7 +207,9 @@ def simulate_fmpy(directory, ssp_file, values, t_wind, u_wind, h, n, channels, e
         raise CaseError(f"fmpy: {len(record[channels[0]])} rows, expected {n}")
     scalars = {}
     for path in extra["scalars"]:
-        raise CaseError(f"fmpy: {path} cannot be read after the run; give ldd.speed_factor as a number")
+        raise CaseError(
+            f"fmpy: {path} cannot be read after the run; give ldd.speed_factor as a number"
+        )
     return record, scalars
 
 
@@ -248,7 +247,9 @@ def run_case(case, bundle: Bundle, keep_series: bool | None = None) -> tuple[dic
             "scalars": [factor] if isinstance(factor, str) else [],
         }
         if s["master"] == "libcosim":
-            record, scalars = simulate_libcosim(directory, osp_file, values, v_steps, h, channels, extra)
+            record, scalars = simulate_libcosim(
+                directory, osp_file, values, v_steps, h, channels, extra
+            )
         else:
             ssp_file = directory / s["system"]["ssp"]
             record, scalars = simulate_fmpy(
@@ -258,7 +259,9 @@ def run_case(case, bundle: Bundle, keep_series: bool | None = None) -> tuple[dic
             bad = ~np.isfinite(record[c])
             if bad.any():
                 k = int(np.argmax(bad))
-                raise CaseError(f"{c} is {record[c][k]} at t = {(k + 1) * h:.2f} s (non-finite output)")
+                raise CaseError(
+                    f"{c} is {record[c][k]} at t = {(k + 1) * h:.2f} s (non-finite output)"
+                )
         kept = {c: record[c][n_skip:] for c in channels}
         v_kept = v_steps[n_skip:]
         row.update(post_process(kept, v_kept, h, s, scalars))

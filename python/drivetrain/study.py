@@ -285,10 +285,11 @@ def parse_study(text: str, fmu_dir=None, origin: str = "<study>") -> Study:
     if list(speeds) != sorted(set(speeds)):
         raise StudyError("wind.speeds: must be strictly increasing (one entry per bin)")
     bin_width = w.number("bin_width", positive=True)
-    gaps = [b - a for a, b in zip(speeds, speeds[1:])]
+    gaps = [b - a for a, b in zip(speeds[:-1], speeds[1:], strict=True)]
     if gaps and min(gaps) < bin_width - 1e-9:
         raise StudyError(
-            f"wind.bin_width: {bin_width} m/s makes bins overlap (closest speeds {min(gaps)} m/s apart)"
+            f"wind.bin_width: {bin_width} m/s makes bins overlap "
+            f"(closest speeds {min(gaps)} m/s apart)"
         )
     if speeds[0] - bin_width / 2 < 0:
         raise StudyError("wind.bin_width: the first bin would reach below 0 m/s")
@@ -334,7 +335,9 @@ def parse_study(text: str, fmu_dir=None, origin: str = "<study>") -> Study:
     variants = _variants(top.get("variants", {}), system)
 
     o = top.sub("output")
-    channels = tuple(_channel(c, f"output.channels[{i}]") for i, c in enumerate(o.strings("channels")))
+    channels = tuple(
+        _channel(c, f"output.channels[{i}]") for i, c in enumerate(o.strings("channels"))
+    )
     time_series = o.boolean("time_series", False)
     o.done()
 

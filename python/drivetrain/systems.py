@@ -106,7 +106,8 @@ class Bundle:
         osp = fmu_dir / system.osp
         if not osp.is_file():
             raise FileNotFoundError(
-                f"system {system.name}: {osp} missing; build it with `cargo run --release -p fmu-build`"
+                f"system {system.name}: {osp} missing; "
+                "build it with `cargo run --release -p fmu-build`"
             )
         names = [system.osp, *sorted(set(osp_sources(osp).values()))]
         if master == "fmpy":
@@ -155,7 +156,9 @@ def model_variables(fmu: pathlib.Path) -> dict[str, tuple[str, str]]:
         root = ET.fromstring(z.read("modelDescription.xml"))
     out = {}
     for v in root.iter("ScalarVariable"):
-        kind = next(c.tag for c in v if c.tag in ("Real", "Integer", "Boolean", "String", "Enumeration"))
+        kind = next(
+            c.tag for c in v if c.tag in ("Real", "Integer", "Boolean", "String", "Enumeration")
+        )
         out[v.get("name")] = (v.get("causality", "local"), kind)
     return out
 
@@ -174,8 +177,10 @@ def check_names(study, fmu_dir: pathlib.Path) -> None:
     def lookup(path: str, field: str):
         comp, _, var = path.partition(".")
         if comp not in comps:
-            raise StudyError(f"{field}: no component {comp!r} in {study.system.osp} "
-                             f"(components: {', '.join(sorted(comps))})")
+            raise StudyError(
+                f"{field}: no component {comp!r} in {study.system.osp} "
+                f"(components: {', '.join(sorted(comps))})"
+            )
         if var not in comps[comp]:
             raise StudyError(f"{field}: {comp}.{var} is not a variable of {comp}")
         return comps[comp][var]
@@ -183,14 +188,18 @@ def check_names(study, fmu_dir: pathlib.Path) -> None:
     for i, c in enumerate(study.channels):
         _, kind = lookup(c, f"output.channels[{i}]")
         if kind != "Real":
-            raise StudyError(f"output.channels[{i}]: {c} is {kind}; only Real channels are recorded")
+            raise StudyError(
+                f"output.channels[{i}]: {c} is {kind}; only Real channels are recorded"
+            )
     for key in ("wind_input", "start_speed_parameter"):
         lookup(getattr(study.system, key), f"system.{key}")
     if isinstance(study.ldd["speed_factor"], str):
         lookup(study.ldd["speed_factor"], "ldd.speed_factor")
     for _label, params in study.variants:
         for path, value in params:
-            causality, kind = lookup(path, f"variants.{path.removeprefix(study.system.parameter_component + '.')}")
+            causality, kind = lookup(
+                path, f"variants.{path.removeprefix(study.system.parameter_component + '.')}"
+            )
             field = f"variants.{path}"
             if causality != "parameter":
                 raise StudyError(f"{field}: {path} is a {causality}, not a parameter")

@@ -40,8 +40,9 @@ def _assert_identical(a, b):
 def serial(tmp_path_factory, fmu_dir):
     """The 8-case study run serially in this process, without Dask."""
     out = tmp_path_factory.mktemp("serial")
-    summary = run_study(parse_study(small_study()), out, fmu_dir=fmu_dir, engine="serial",
-                        progress=False)
+    summary = run_study(
+        parse_study(small_study()), out, fmu_dir=fmu_dir, engine="serial", progress=False
+    )
     assert (summary.ran, summary.failed, summary.skipped) == (8, 0, 0)
     return _table(out)
 
@@ -50,8 +51,9 @@ def serial(tmp_path_factory, fmu_dir):
 def client():
     from distributed import Client, LocalCluster
 
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                           dashboard_address=":0")
+    cluster = LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
+    )
     c = Client(cluster)
     yield c
     c.close()
@@ -69,14 +71,17 @@ def test_serial_results_are_physical(serial):
     dels = serial[[f"del_M_m{m}" for m in (3, 4, 6, 8, 10)]].to_numpy()
     assert (np.diff(dels, axis=1) > 0).all()
     # The LDD holds the analysed length, 3 s, and the sun shaft's revolutions.
-    for t, r, w in zip(serial["ldd_time_s"], serial["ldd_revs"], serial["mean_omega_rotor"], strict=True):
+    for t, r, w in zip(
+        serial["ldd_time_s"], serial["ldd_revs"], serial["mean_omega_rotor"], strict=True
+    ):
         assert np.sum(t) == pytest.approx(3.0, rel=1e-9)
         assert np.sum(r) == pytest.approx(3.0 * w * i_p / (2 * np.pi), rel=1e-9)
 
 
 def test_local_cluster_is_bit_identical_to_serial(serial, client, tmp_path, fmu_dir):
-    summary = run_study(parse_study(small_study()), tmp_path, fmu_dir=fmu_dir, client=client,
-                        progress=False)
+    summary = run_study(
+        parse_study(small_study()), tmp_path, fmu_dir=fmu_dir, client=client, progress=False
+    )
     assert (summary.ran, summary.failed) == (8, 0)
     hosts = pq.read_table(tmp_path / "results.parquet").column("host").to_pylist()
     assert len(set(hosts)) == 2, "both workers should have run cases"
@@ -105,8 +110,14 @@ def test_interrupted_study_resumes_without_duplicates(serial, tmp_path, fmu_dir)
         if len(seen) == 3:
             raise KeyboardInterrupt
 
-    first = run_study(study, tmp_path, fmu_dir=fmu_dir, engine="serial", progress=False,
-                      on_result=stop_after_three)
+    first = run_study(
+        study,
+        tmp_path,
+        fmu_dir=fmu_dir,
+        engine="serial",
+        progress=False,
+        on_result=stop_after_three,
+    )
     assert first.interrupted and first.ran == 3
     # a half-written case file (as a crash during the write leaves it) is not a result
     (tmp_path / "cases" / f".{seen[-1]}.parquet.x.tmp").write_bytes(b"PAR1 half")
@@ -132,10 +143,20 @@ def test_killed_worker_still_completes_every_case_once(serial, tmp_path, fmu_dir
 
     # Longer cases so that the killed worker is mid-case.
     text = small_study(length=8.0)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=":0") as cluster, Client(cluster) as client:
-        summary = run_study(parse_study(text), tmp_path, fmu_dir=fmu_dir, client=client,
-                            progress=False, on_result=kill_a_busy_worker)
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        summary = run_study(
+            parse_study(text),
+            tmp_path,
+            fmu_dir=fmu_dir,
+            client=client,
+            progress=False,
+            on_result=kill_a_busy_worker,
+        )
     assert killed and killed["keys"], "a worker with a case in progress was killed"
     assert (summary.ran, summary.failed) == (8, 0)
     df = _table(tmp_path)

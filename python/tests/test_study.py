@@ -32,10 +32,16 @@ BAD = [
     ("k_s = [1.1e9, 0.55e9]", "k_s = []", "variants.k_s"),
     ("k_s = [1.1e9, 0.55e9]", 'k_s = ["stiff"]', "variants.k_s[0]"),
     ("k_s = [1.1e9, 0.55e9]", "k_s = [1.1e9, 1.1e9]", "variants.k_s"),
-    ('channels = ["gearbox.M", "rotor.Q1", "generator.Q2", "gearbox.omega_rotor"]',
-     'channels = ["gearbox.M", "Q1"]', "output.channels[1]"),
-    ('channels = ["gearbox.M", "rotor.Q1", "generator.Q2"]',
-     'channels = ["gearbox.M", "gearbox.delta"]', "fatigue.channels[1]"),
+    (
+        'channels = ["gearbox.M", "rotor.Q1", "generator.Q2", "gearbox.omega_rotor"]',
+        'channels = ["gearbox.M", "Q1"]',
+        "output.channels[1]",
+    ),
+    (
+        'channels = ["gearbox.M", "rotor.Q1", "generator.Q2"]',
+        'channels = ["gearbox.M", "gearbox.delta"]',
+        "fatigue.channels[1]",
+    ),
     ("[fatigue]", "[fatigue]\nwohler_slopes = [3, 0]", "fatigue.wohler_slopes[1]"),
     ("[fatigue]", "[fatigue]\nn_ref = 0", "fatigue.n_ref"),
     ("width = 5e3", "width = 7e3", "ldd.width"),
@@ -101,7 +107,11 @@ def test_expansion_is_the_full_factorial_with_stable_ids():
 
 
 def test_variants_are_a_full_factorial_over_parameters():
-    text = _edit(small_study(), "k_s = [1.1e9, 0.55e9]", 'k_s = [1e9, 2e9]\nmodel = [1, 2]\n"generator.tau" = [0.0, 0.1, 0.2]')
+    text = _edit(
+        small_study(),
+        "k_s = [1.1e9, 0.55e9]",
+        'k_s = [1e9, 2e9]\nmodel = [1, 2]\n"generator.tau" = [0.0, 0.1, 0.2]',
+    )
     study = parse_study(text)
     assert len(study.variants) == 12
     assert len(study.cases()) == 2 * 2 * 12

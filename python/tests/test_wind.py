@@ -16,7 +16,9 @@ def test_same_seed_same_wind_other_seed_other_wind():
     assert not np.array_equal(a, c)
 
 
-@pytest.mark.parametrize(("v", "cls", "i_ref"), [(6.0, "A", 0.16), (11.0, "C", 0.12), (8.0, "A+", 0.18)])
+@pytest.mark.parametrize(
+    ("v", "cls", "i_ref"), [(6.0, "A", 0.16), (11.0, "C", 0.12), (8.0, "A+", 0.18)]
+)
 def test_mean_and_sigma_follow_the_normal_turbulence_model(v, cls, i_ref):
     t, u = wind.hub_wind(v, cls, 1, 600.0, 0.1, 84.0)
     assert len(t) == 6000 and t[1] - t[0] == pytest.approx(0.1)
