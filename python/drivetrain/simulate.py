@@ -219,7 +219,7 @@ def run_case(case, bundle: Bundle, keep_series: bool | None = None) -> tuple[dic
     s = case.settings
     row = case_inputs(case)
     row["fmu_digest"] = bundle.digest
-    t_start = time.perf_counter()
+    t_start, cpu_start = time.perf_counter(), time.process_time()
     series = None
     try:
         directory = materialize(bundle)
@@ -275,6 +275,7 @@ def run_case(case, bundle: Bundle, keep_series: bool | None = None) -> tuple[dic
         if not isinstance(e, CaseError):
             row["error"] += " | " + traceback.format_exc(limit=3).strip().splitlines()[-2].strip()
     row["wall_s"] = time.perf_counter() - t_start
+    row["cpu_s"] = time.process_time() - cpu_start
     row["host"] = f"{socket.gethostname()}:{os.getpid()}"
     return row, series
 

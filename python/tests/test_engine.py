@@ -15,7 +15,7 @@ from drivetrain.results import ResultStore
 from drivetrain.study import parse_study
 
 # Columns that say where and how fast a case ran, not what it computed.
-RUN_COLUMNS = ["wall_s", "host"]
+RUN_COLUMNS = ["wall_s", "cpu_s", "host"]
 
 
 def _table(results_dir):
