@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import signal
 import sys
+import threading
 import time
 from collections.abc import Callable
 
@@ -147,12 +149,20 @@ def _run_dask(pending, bundle, record, scheduler, n_workers, client, summary):
     own_cluster = own_client = None
     if client is None:
         if scheduler is None:
-            own_cluster = LocalCluster(
-                n_workers=n_workers or os.cpu_count() or 1,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=":0",
-            )
+            # The worker processes inherit SIGINT ignored: Ctrl-C reaches only this process,
+            # which cancels the tasks and closes the cluster in order.
+            main = threading.current_thread() is threading.main_thread()
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+            try:
+                own_cluster = LocalCluster(
+                    n_workers=n_workers or os.cpu_count() or 1,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=":0",
+                )
+            finally:
+                if previous is not None:
+                    signal.signal(signal.SIGINT, previous)
             own_client = client = Client(own_cluster)
         else:
             own_client = client = Client(scheduler)

@@ -120,8 +120,8 @@ def plots(study: Study, df: pd.DataFrame, ldds: dict, out_dir) -> list[pathlib.P
             over = ldd[key][-1]
             cum = np.cumsum(inner[::-1])[::-1] + over
             a.step(edges[:-1] / 1e3, cum, where="post", label=label)
-    ax[0].set_ylabel("lifetime hours at or above torque [h]")
-    ax[1].set_ylabel("lifetime sun-shaft revolutions at or above torque [1]")
+    ax[0].set_ylabel("hours at or above torque [h]")
+    ax[1].set_ylabel("revolutions at or above torque [1]")
     for a in ax:
         a.set_yscale("log")
         a.set_xlabel(f"{ch} [kN.m]")
@@ -136,7 +136,46 @@ def plots(study: Study, df: pd.DataFrame, ldds: dict, out_dir) -> list[pathlib.P
     p2 = out_dir / f"ldd_{ch}_lifetime.png"
     fig.savefig(p2, dpi=90)
     plt.close(fig)
-    return [p1, p2]
+    if len(study.variants) < 2:
+        return [p1, p2]
+    return [p1, p2, _variant_effect(study, ok, ldds, ch, edges, out_dir, plt)]
+
+
+def _variant_effect(study, ok, ldds, ch, edges, out_dir, plt) -> pathlib.Path:
+    """Each variant against the first: seed-mean DEL ratio per bin and slope, and the
+    difference of the lifetime LDD (hours per torque bin)."""
+    ref_label = study.variants[0][0]
+    ref = ok[ok["variant"] == ref_label].groupby("wind_speed")
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    styles = ["-", "--", ":", "-."]
+    for k, (label, _) in enumerate(study.variants[1:]):
+        mine = ok[ok["variant"] == label].groupby("wind_speed")
+        for m in study.wohler_slopes:
+            col = f"del_{ch}_m{m:g}"
+            ratio = mine[col].mean() / ref[col].mean()
+            ax[0].plot(
+                ratio.index,
+                100 * (ratio - 1),
+                styles[k % 4],
+                marker="o",
+                label=f"{label}, m = {m:g}",
+            )
+        if label in ldds and ref_label in ldds:
+            diff = ldds[label]["time_h"][1:-1] - ldds[ref_label]["time_h"][1:-1]
+            ax[1].step(edges[:-1] / 1e3, diff, where="post", label=label)
+    ax[0].set_xlabel("mean wind speed [m/s]")
+    ax[0].set_ylabel(f"DEL of {ch}: change against {ref_label} [%]")
+    ax[1].set_xlabel(f"{ch} [kN.m]")
+    ax[1].set_ylabel(f"lifetime hours per bin: minus {ref_label} [h]")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize="x-small")
+    fig.suptitle(f"{study.name}: effect of the variants on the DEL and the lifetime LDD of {ch}")
+    fig.tight_layout()
+    path = out_dir / f"variants_{ch}.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
 
 
 def report(results_dir, out_dir=None) -> str:

@@ -35,16 +35,23 @@ def test_malformed_table_exits_2_naming_the_field(tmp_path):
 
 def test_run_resume_and_report(tmp_path):
     table = tmp_path / "study.toml"
-    table.write_text(small_study(length=2.0).replace("k_s = [1.1e9, 0.55e9]", "k_s = [1.1e9]"))
+    table.write_text(small_study(length=2.0))
     out = tmp_path / "res"
     r = _cli("run", table, "-o", out, "--serial", "--no-progress")
     assert r.returncode == 0, r.stderr
-    assert "4 run (0 failed), 0 already done, of 4" in r.stdout
+    assert "8 run (0 failed), 0 already done, of 8" in r.stdout
     again = _cli("run", table, "-o", out, "--serial", "--no-progress")
-    assert "0 run (0 failed), 4 already done, of 4" in again.stdout
+    assert "0 run (0 failed), 8 already done, of 8" in again.stdout
     rep = _cli("report", out)
     assert rep.returncode == 0, rep.stderr
-    for name in ("del_M_vs_wind.png", "ldd_M_lifetime.png", "lifetime_del.csv", "ldd_lifetime.csv"):
+    names = (
+        "del_M_vs_wind.png",
+        "ldd_M_lifetime.png",
+        "variants_M.png",
+        "lifetime_del.csv",
+        "ldd_lifetime.csv",
+    )
+    for name in names:
         assert (out / "report" / name).stat().st_size > 0
     assert "lifetime DEL" in rep.stdout
 
