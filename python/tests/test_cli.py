@@ -106,3 +106,24 @@ def test_fmpy_master_agrees_with_libcosim_after_the_start(tmp_path, fmu_dir):
     assert rb["mean_M"] == pytest.approx(ra["mean_M"], abs=0.01 * ra["std_M"])
     assert rb["mean_omega_rotor"] == pytest.approx(ra["mean_omega_rotor"], rel=1e-3)
     assert rb["del_M_m4"] == pytest.approx(ra["del_M_m4"], rel=0.01)
+
+
+def test_time_series_are_kept_and_match_the_row(tmp_path, fmu_dir):
+    from drivetrain.results import ResultStore
+
+    text = small_study(length=2.0).replace("k_s = [1.1e9, 0.55e9]", "k_s = [1.1e9]")
+    text = text.replace(
+        '"gearbox.omega_rotor"]\n', '"gearbox.omega_rotor"]\ntime_series = true\n', 1
+    )
+    study = parse_study(text)
+    assert study.time_series
+    run_study(study, tmp_path, fmu_dir=fmu_dir, engine="serial", progress=False)
+    row = pq.read_table(tmp_path / "results.parquet").to_pylist()[0]
+    series = ResultStore(tmp_path).read_series(row["case_id"]).to_pandas()
+    # 2 s analysed at h = 0.01 s after the 1 s transient; times are the ends of the steps
+    assert len(series) == 200
+    assert series["time"].iloc[0] == pytest.approx(1.01) and series["time"].iloc[
+        -1
+    ] == pytest.approx(3.0)
+    assert series["gearbox.M"].mean() == pytest.approx(row["mean_M"], rel=1e-12)
+    assert np.std(series["wind"].to_numpy()) == pytest.approx(row["wind_std"], rel=1e-9)

@@ -90,7 +90,10 @@ def test_local_cluster_is_bit_identical_to_serial(serial, client, tmp_path, fmu_
 
 def test_failing_case_is_recorded_and_the_rest_finish(client, tmp_path, fmu_dir):
     study = parse_study(small_study(k_s="1.1e9, -1.0"))
-    summary = run_study(study, tmp_path, fmu_dir=fmu_dir, client=client, progress=False)
+    # through the scheduler's address, as `--scheduler ADDRESS` does
+    summary = run_study(
+        study, tmp_path, fmu_dir=fmu_dir, scheduler=client.scheduler.address, progress=False
+    )
     assert (summary.ran, summary.failed) == (8, 4)
     df = pq.read_table(tmp_path / "results.parquet").to_pandas()
     bad = df[df["param.gearbox.k_s"] < 0]
