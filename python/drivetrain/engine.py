@@ -184,11 +184,17 @@ def _run_dask(pending, bundle, record, scheduler, n_workers, client, summary):
                 row, series = f.result()
             else:  # the task itself could not run: e.g. it killed allowed-failures workers
                 row, series = case_inputs(case), None
-                exc = f.exception()
+                try:
+                    exc = f.exception()
+                except Exception as e:  # e.g. cancelled by the scheduler
+                    exc = e
                 row.update(
                     status="failed",
                     error=f"dask: {type(exc).__name__}: {exc}",
                     fmu_digest=bundle.digest,
+                    wall_s=None,
+                    cpu_s=None,
+                    host=None,
                 )
             f.release()
             record(row, series, client)

@@ -208,6 +208,15 @@ def report(results_dir, out_dir=None) -> str:
     for f in figs:
         lines.append(f"figure: {f}")
     lines.append(f"tables: {out_dir / 'lifetime_del.csv'}, {out_dir / 'ldd_lifetime.csv'}")
+    ok = df[df["status"] == "ok"] if len(df) else df
+    for label, _ in study.variants:
+        for v in study.wind.speeds:
+            n = int(((ok["variant"] == label) & (ok["wind_speed"] == v)).sum()) if len(ok) else 0
+            if n < study.wind.seeds:
+                lines.append(
+                    f"incomplete: {label} at {v:g} m/s has {n} of {study.wind.seeds} seeds; "
+                    "its lifetime figures average the seeds it has (none: the bin adds nothing)"
+                )
     if n_failed:
         for _, r in df[df["status"] != "ok"].iterrows():
             lines.append(f"failed {r['name']} ({r['case_id']}): {r['error']}")
