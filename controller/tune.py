@@ -1,0 +1,166 @@
+"""Tune NREL's ROSCO for the Rotor ↔ Gearbox ↔ Generator turbine with ROSCO's own toolbox.
+
+    .venv/bin/python controller/tune.py            # writes controller/DISCON.IN
+    .venv/bin/python controller/tune.py --check    # fails when the committed DISCON.IN is stale
+
+Inputs, all from this repository:
+
+- ``controller/Cp_Ct_Cq.txt``: the Rotor's power, thrust and torque coefficients on a uniform
+  tip-speed-ratio × pitch grid, written by ``cargo run --release -p rotor --example cp_surface
+  -- controller/Cp_Ct_Cq.txt`` (the toolbox differentiates the surface with the first grid step,
+  so the grid must be uniform);
+- ``controller/tune.yaml``: the toolbox's own input format (turbine and controller parameters),
+  validated and completed with defaults by ``rosco.toolbox.inputs.validation.load_rosco_yaml``;
+- the drive train's rigid-body inertia referred to the rotor shaft, computed here from the
+  Gearbox's default parameters (the start values in the committed
+  ``modelDescription/modelDescription.xml``) as
+  ``J = J_A + J_B i_p²`` (docs/model.md, two-mass model).
+
+The toolbox's ``Turbine`` is filled by hand (no OpenFAST files): rotor radius, air density and
+the gear ratio from the Rotor's and Gearbox's defaults, the Cp/Ct/Cq surfaces from the file.
+Efficiencies are 100 % (the toolbox wants percent): the Gearbox is lossless and the Generator's
+default efficiency is 1. ``Controller.tune_controller`` then computes the gains, and
+``write_DISCON`` writes ``controller/DISCON.IN`` (with ``PerfFileName`` pointing at the Cp file
+beside it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import math
+import pathlib
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+HERE = pathlib.Path(__file__).resolve().parent
+REPO = HERE.parent
+CP_FILE = HERE / "Cp_Ct_Cq.txt"
+YAML_FILE = HERE / "tune.yaml"
+DISCON_FILE = HERE / "DISCON.IN"
+
+# Rotor.fmu defaults (crates/rotor/src/fmi2/table.rs): tip radius, hub radius, air density.
+ROTOR_RADIUS = 38.5  # m
+HUB_RADIUS = 1.5  # m
+RHO = 1.225  # kg/m3
+
+
+def gearbox_defaults(xml: pathlib.Path) -> dict[str, float]:
+    """Start values of the Gearbox's Real and Integer parameters, from its modelDescription.xml."""
+    root = ET.parse(xml).getroot()
+    out = {}
+    for sv in root.iter("ScalarVariable"):
+        for child in sv:
+            if child.tag in ("Real", "Integer") and child.get("start") is not None:
+                out[sv.get("name")] = float(child.get("start"))
+    return out
+
+
+def drivetrain_inertia(g: dict[str, float]) -> tuple[float, float]:
+    """(total rigid-body inertia referred to the rotor shaft in kg.m2, total ratio N).
+
+    J = J_A + J_B i_p², with J_A the rotor-side inertia (rotor, carrier, orbiting and spinning
+    planets, the sun referred through i_p) and J_B the inertia downstream of the sun shaft
+    referred to wheel 4 (docs/model.md, two-mass model)."""
+    i_p = 1 + g["z_ring"] / g["z_sun"]
+    i_2 = g["z_4"] / g["z_4p"]
+    i_3 = g["z_5"] / g["z_5p"]
+    r_sun = g["m_planetary"] * g["z_sun"] / 2
+    r_planet = g["m_planetary"] * g["z_planet"] / 2
+    a = r_sun + r_planet
+    n = g["n_planets"]
+    j_a = (g["J_rotor"] + g["J_carrier"] + n * g["m_planet"] * a**2
+           + n * g["J_planet"] * (1 - g["z_ring"] / g["z_planet"]) ** 2 + g["J_sun"] * i_p**2)
+    j_b = g["J_4"] + g["J_int"] * i_2**2 + (g["J_5p"] + g["J_gen"]) * (i_2 * i_3) ** 2
+    return j_a + j_b * i_p**2, i_p * i_2 * i_3
+
+
+def tune(out: pathlib.Path, gearbox_xml: pathlib.Path) -> dict:
+    from rosco.toolbox import controller as ros_controller
+    from rosco.toolbox import turbine as ros_turbine
+    from rosco.toolbox import utilities as ros_utilities
+    from rosco.toolbox.inputs.validation import load_rosco_yaml
+
+    inputs = load_rosco_yaml(str(YAML_FILE))
+    turbine_params = inputs["turbine_params"]
+    controller_params = inputs["controller_params"]
+
+    j_total, ratio = drivetrain_inertia(gearbox_defaults(gearbox_xml))
+    # The toolbox adds generator_inertia * Ng^2 to rotor_inertia; everything is in J_total.
+    turbine_params["rotor_inertia"] = j_total
+
+    turbine = ros_turbine.Turbine(turbine_params)
+    turbine.TurbineName = "Gearbox-1.5MW"
+    turbine.TipRad = turbine.rotor_radius = ROTOR_RADIUS
+    turbine.Rhub = HUB_RADIUS
+    turbine.NumBl = 3
+    turbine.rho = RHO
+    turbine.Ng = ratio
+    turbine.GenEff = 100.0  # percent
+    turbine.GBoxEff = 100.0  # percent
+    turbine.generator_inertia = 0.0
+    turbine.J = j_total
+    turbine.rated_torque = turbine.rated_power / (
+        turbine.GenEff / 100 * turbine.rated_rotor_speed * turbine.Ng)
+    pitch, tsr, cp, ct, cq = ros_utilities.load_from_txt(str(CP_FILE))
+    turbine.pitch_initial_rad, turbine.TSR_initial = pitch, tsr
+    turbine.Cp_table, turbine.Ct_table, turbine.Cq_table = cp, ct, cq
+    turbine.Cp = ros_turbine.RotorPerformance(cp, pitch, tsr)
+    turbine.Ct = ros_turbine.RotorPerformance(ct, pitch, tsr)
+    turbine.Cq = ros_turbine.RotorPerformance(cq, pitch, tsr)
+    if not turbine.TSR_operational:
+        turbine.TSR_operational = turbine.Cp.TSR_opt
+    turbine.Cp_operational = turbine.Cp.interp_surface(turbine.Cp.pitch_opt,
+                                                       turbine.TSR_operational)
+
+    ctrl = ros_controller.Controller(controller_params)
+    ctrl.tune_controller(turbine)
+    ros_utilities.write_DISCON(turbine, ctrl, param_file=str(out), txt_filename=CP_FILE.name)
+    return {
+        "J_total": j_total, "N": ratio, "TSR_opt": turbine.Cp.TSR_opt,
+        "Cp_max": turbine.Cp.max, "pitch_opt_deg": math.degrees(turbine.Cp.pitch_opt),
+        "rated_torque": turbine.rated_torque, "turbine": turbine, "controller": ctrl,
+    }
+
+
+def _body(path: pathlib.Path) -> list[str]:
+    """The file without its date line (write_DISCON stamps the date)."""
+    return [line for line in path.read_text().splitlines() if "Written on" not in line
+            and "Generated with" not in line]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--check", action="store_true",
+                    help="tune into a temporary file and compare it with controller/DISCON.IN")
+    ap.add_argument("--gearbox-xml", type=pathlib.Path,
+                    default=REPO / "modelDescription" / "modelDescription.xml",
+                    help="the Gearbox's model description (default: the committed one)")
+    args = ap.parse_args(argv)
+    target = DISCON_FILE
+    tmp = None
+    if args.check:
+        tmp = tempfile.TemporaryDirectory()
+        target = pathlib.Path(tmp.name) / "DISCON.IN"
+    log = io.StringIO()
+    with contextlib.redirect_stdout(log):
+        info = tune(target, args.gearbox_xml)
+    print(f"J = {info['J_total']:.6g} kg.m2, N = {info['N']:.6g}, TSR_opt = {info['TSR_opt']:.4g}, "
+          f"Cp_max = {info['Cp_max']:.4g} at pitch {info['pitch_opt_deg']:.3g} deg, "
+          f"rated torque {info['rated_torque']:.6g} N.m (generator side)")
+    if args.check:
+        same = _body(target) == _body(DISCON_FILE)
+        tmp.cleanup()
+        if not same:
+            print("controller/DISCON.IN is stale: run controller/tune.py", file=sys.stderr)
+            return 1
+        print("controller/DISCON.IN is current")
+        return 0
+    print(f"wrote {target}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

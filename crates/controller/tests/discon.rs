@@ -1,0 +1,196 @@
+//! The bridge against ROSCO's `libdiscon.so` from the project venv (`./scripts/venv.sh`
+//! installs the `rosco` wheel). Without the venv the tests that need the library say so and
+//! return; the error-path tests without it always run.
+
+use std::path::{Path, PathBuf};
+
+use controller::bridge::{Controller, ControllerConfig};
+use controller::fmi2::ControllerFmu;
+use controller::swap::Measurements;
+use fmi_layer::Model;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// ROSCO's library: `ROSCO_LIBDISCON`, else the project venv's `rosco/lib/libdiscon.so`.
+fn rosco() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("ROSCO_LIBDISCON") {
+        return Some(PathBuf::from(p));
+    }
+    let lib = root().join(".venv/lib");
+    std::fs::read_dir(lib).ok()?.flatten().find_map(|e| {
+        let p = e.path().join("site-packages/rosco/lib/libdiscon.so");
+        p.is_file().then_some(p)
+    })
+}
+
+fn discon_in() -> PathBuf {
+    root().join("controller/DISCON.IN")
+}
+
+/// The rated operating point of the turbine (1.5 MW at 188.5 rad/s, 12 m/s).
+fn rated() -> Measurements {
+    Measurements {
+        gen_speed: 188.5,
+        rotor_speed: 188.5 / 96.5948,
+        gen_torque: 7957.7,
+        power: 1.5e6,
+        pitch: 0.02,
+        wind_speed: 12.0,
+    }
+}
+
+macro_rules! need_rosco {
+    () => {
+        match rosco() {
+            Some(p) => p,
+            None => {
+                eprintln!(
+                    "skipped: no libdiscon.so (run ./scripts/venv.sh or set ROSCO_LIBDISCON)"
+                );
+                return;
+            }
+        }
+    };
+}
+
+#[test]
+fn a_missing_library_is_an_error_naming_it() {
+    let cfg = ControllerConfig {
+        library: "/nonexistent/libdiscon.so".into(),
+        infile: discon_in(),
+        dt: 0.01,
+    };
+    let e = Controller::start(&cfg, 0.0, &rated()).unwrap_err();
+    assert!(
+        e.contains("/nonexistent/libdiscon.so") && e.contains("does not exist"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_file_that_is_no_library_is_an_error() {
+    let cfg = ControllerConfig {
+        library: discon_in(), // a text file
+        infile: discon_in(),
+        dt: 0.01,
+    };
+    let e = Controller::start(&cfg, 0.0, &rated()).unwrap_err();
+    assert!(e.contains("cannot load"), "{e}");
+}
+
+#[test]
+fn the_fmu_model_outside_an_fmu_names_what_is_missing() {
+    if std::env::var_os(controller::fmi2::ENV_LIBRARY).is_some() {
+        return;
+    }
+    let mut m = ControllerFmu::new();
+    let e = m.initialize(0.0).unwrap_err();
+    assert!(
+        e.message.contains(controller::fmi2::ENV_LIBRARY),
+        "{}",
+        e.message
+    );
+    assert!(
+        e.message.contains("resources/rosco/lib/libdiscon.so"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn rosco_holds_rated_torque_at_rated_speed_and_reports_a_bad_parameter_file() {
+    let lib = need_rosco!();
+    let cfg = ControllerConfig {
+        library: lib.clone(),
+        infile: discon_in(),
+        dt: 0.01,
+    };
+    let mut c = Controller::start(&cfg, 0.0, &rated()).unwrap();
+    for k in 1..200 {
+        c.call(k as f64 * 0.01, &rated()).unwrap();
+    }
+    // At rated speed and power, above rated wind, ROSCO's constant-torque region 3 demands the
+    // rated torque P/omega (VS_ConstPower 0: VS_RtTq = 1.5 MW / 188.505 rad/s).
+    let d = c.demands();
+    assert!((d.gen_torque - 1.5e6 / 188.50482).abs() < 1.0, "{d:?}");
+    assert!(d.pitch.is_finite());
+
+    // A parameter file ROSCO cannot read: its own message, as an error.
+    let dir = std::env::temp_dir().join(format!("bad-discon-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("DISCON.IN");
+    std::fs::write(&bad, "! not a ROSCO parameter file\n").unwrap();
+    let e = Controller::start(
+        &ControllerConfig {
+            library: lib,
+            infile: bad,
+            dt: 0.01,
+        },
+        0.0,
+        &rated(),
+    )
+    .unwrap_err();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(e.contains("aviFAIL = -1"), "{e}");
+    assert!(
+        e.len() > "aviFAIL = -1: ".len() + 40,
+        "no message from ROSCO: {e}"
+    );
+}
+
+#[test]
+fn two_controllers_are_independent_and_run_in_parallel_threads() {
+    let lib = need_rosco!();
+    let cfg = ControllerConfig {
+        library: lib,
+        infile: discon_in(),
+        dt: 0.01,
+    };
+    // A reference run alone, then the same run in two threads at once beside a different
+    // run: with shared static memory the runs would mix.
+    let seq = |gain: f64| -> Vec<(f64, f64)> {
+        (0..300)
+            .map(|k| {
+                let mut m = rated();
+                m.gen_speed *= 1.0 + gain * (k as f64 * 0.05).sin();
+                m.rotor_speed = m.gen_speed / 96.5948;
+                m
+            })
+            .enumerate()
+            .map(|(k, m)| (k as f64 * 0.01, m.gen_speed))
+            .collect()
+    };
+    let run = |cfg: ControllerConfig, gain: f64| -> (usize, Vec<(f64, f64)>) {
+        let mut first = rated();
+        first.gen_speed *= 1.0;
+        let mut c = Controller::start(&cfg, 0.0, &first).unwrap();
+        let mut out = Vec::new();
+        for (t, w) in seq(gain).into_iter().skip(1) {
+            let mut m = rated();
+            m.gen_speed = w;
+            m.rotor_speed = w / 96.5948;
+            let d = c.call(t, &m).unwrap();
+            out.push((d.gen_torque, d.pitch));
+        }
+        (c.image_id(), out)
+    };
+    let (_, alone) = run(cfg.clone(), 0.05);
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(|| run(cfg.clone(), 0.05));
+        let b = s.spawn(|| run(cfg.clone(), 0.10));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert_ne!(a.0, b.0, "two instances share one image");
+    assert_eq!(
+        a.1, alone,
+        "a run beside another differs from the same run alone"
+    );
+    assert_ne!(a.1, b.1, "different inputs gave the same demands");
+    // the pitch moves with the speed excursions above rated
+    let pitch: Vec<f64> = alone.iter().map(|x| x.1).collect();
+    let span = pitch.iter().cloned().fold(f64::MIN, f64::max)
+        - pitch.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(span > 1e-3, "pitch did not respond: span {span} rad");
+}
