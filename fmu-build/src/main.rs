@@ -15,6 +15,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+mod resources;
 mod system;
 
 use fmi_layer::{
@@ -37,6 +38,8 @@ struct Fmu {
     check: fn() -> std::result::Result<(), Vec<String>>,
     /// The committed copy of `modelDescription.xml`, relative to the workspace root.
     committed_xml: Option<&'static str>,
+    /// Files under `resources/` (paths inside the archive), given the workspace root.
+    resources: fn(&Path) -> Result<Vec<resources::Entry>>,
 }
 
 fn identifier<M: Model>() -> &'static str {
@@ -53,7 +56,13 @@ impl Fmu {
             guid: guid::<M>,
             check: check_table::<M>,
             committed_xml,
+            resources: resources::none,
         }
+    }
+
+    fn with_resources(mut self, resources: fn(&Path) -> Result<Vec<resources::Entry>>) -> Fmu {
+        self.resources = resources;
+        self
     }
 }
 
@@ -66,6 +75,8 @@ fn fmus() -> Vec<Fmu> {
         ),
         Fmu::of::<rotor::fmi2::RotorFmu>("rotor-fmu", None),
         Fmu::of::<generator::fmi2::GeneratorFmu>("generator-fmu", None),
+        Fmu::of::<controller::fmi2::ControllerFmu>("controller-fmu", None)
+            .with_resources(resources::controller),
     ]
 }
 
@@ -154,7 +165,14 @@ fn check_exports(so: &Path) -> Result {
     Ok(())
 }
 
-fn write_fmu(path: &Path, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result {
+fn write_fmu(
+    path: &Path,
+    id: &str,
+    xml: &str,
+    docs: &str,
+    so: &[u8],
+    extra: &[resources::Entry],
+) -> Result {
     let file = std::fs::File::create(path)
         .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
@@ -166,6 +184,12 @@ fn write_fmu(path: &Path, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result 
         ("documentation/index.html".into(), docs.as_bytes()),
     ];
     for (name, bytes) in entries {
+        zip.start_file(name.as_str(), deflate)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
+        zip.write_all(bytes)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
+    }
+    for (name, bytes) in extra {
         zip.start_file(name.as_str(), deflate)
             .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
         zip.write_all(bytes)
@@ -188,7 +212,7 @@ fn read_entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Resul
 
 /// Read the archive back: entries present, XML and docs equal to the table's, the GUID in the
 /// XML equal to the binary's, every FMI function exported and nothing else.
-fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
+fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path, extra: &[resources::Entry]) -> Result {
     let id = (fmu.model_identifier)();
     let file =
         std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
@@ -207,6 +231,7 @@ fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
         "modelDescription.xml".to_string(),
         so_name.clone(),
     ];
+    expected.extend(extra.iter().map(|(n, _)| n.clone()));
     expected.sort();
     if names != expected {
         return Err(format!(
@@ -234,6 +259,11 @@ fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
             "{}: documentation/index.html differs",
             path.display()
         ));
+    }
+    for (name, bytes) in extra {
+        if &read_entry(&mut archive, name)? != bytes {
+            return Err(format!("{}: {name} differs", path.display()));
+        }
     }
     let so = read_entry(&mut archive, &so_name)?;
     let extracted = tmp.join(format!("{id}.so"));
@@ -283,10 +313,11 @@ fn package(root: &Path, fmu: &Fmu) -> Result<PathBuf> {
     let out_dir = target_dir(root).join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let fmu_path = out_dir.join(format!("{id}.fmu"));
-    write_fmu(&fmu_path, id, &(fmu.xml)(), &(fmu.docs)(), &so)?;
+    let extra = (fmu.resources)(root)?;
+    write_fmu(&fmu_path, id, &(fmu.xml)(), &(fmu.docs)(), &so, &extra)?;
     let tmp = out_dir.join(format!(".{id}.check"));
     std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    let verified = verify_fmu(&fmu_path, fmu, &tmp);
+    let verified = verify_fmu(&fmu_path, fmu, &tmp, &extra);
     let _ = std::fs::remove_dir_all(&tmp);
     verified?;
     Ok(fmu_path)
