@@ -8,6 +8,9 @@
 //! - [`Mode::VariableSpeed`]: zero below the cut-in speed `omega_min`; `k_opt ω²` up to
 //!   `ω_rated`; constant power `P_rated / ω` above it; everything capped at `Q2_max`. The default
 //!   `k_opt = P_rated / ω_rated³` makes the law continuous at `ω_rated`.
+//! - [`Mode::TorqueDemand`]: the torque a turbine controller demands (an input, e.g.
+//!   `Controller.fmu`'s `Q_gen_demand`), unchanged: the controller owns the torque law and its
+//!   limits, the generator only follows it through its lag.
 //!
 //! # Lag
 //! With `tau > 0` the torque follows the law through `dQ2/dt = (Q2_law − Q2)/tau`, integrated
@@ -46,6 +49,8 @@ pub enum Mode {
     RatedTorque = 1,
     /// 2: `k_opt ω²` below rated speed, constant power above, capped, zero below cut-in.
     VariableSpeed = 2,
+    /// 3: follow an external torque demand (a controller's).
+    TorqueDemand = 3,
 }
 
 impl Mode {
@@ -54,10 +59,13 @@ impl Mode {
         match code {
             1 => Ok(Mode::RatedTorque),
             2 => Ok(Mode::VariableSpeed),
+            3 => Ok(Mode::TorqueDemand),
             _ => Err(ValueError {
                 name: "mode",
                 value: f64::from(code),
-                reason: "must be 1 (rated torque, eq. 8) or 2 (variable-speed law)".into(),
+                reason:
+                    "must be 1 (rated torque, eq. 8), 2 (variable-speed law) or 3 (torque demand)"
+                        .into(),
             }),
         }
     }
@@ -178,10 +186,12 @@ impl GeneratorParameters {
         eq8_torque(self.p_rated / 1000.0, self.n_rated)
     }
 
-    /// The torque the law demands at generator speed `omega` (rad/s), in N·m.
+    /// The torque the law demands at generator speed `omega` (rad/s), in N·m. In
+    /// [`Mode::TorqueDemand`] the torque is the external demand, see [`GeneratorParameters::target`];
+    /// this law then gives the rated torque.
     pub fn law(&self, omega: f64) -> f64 {
         match self.mode {
-            Mode::RatedTorque => self.rated_torque(),
+            Mode::RatedTorque | Mode::TorqueDemand => self.rated_torque(),
             Mode::VariableSpeed => {
                 let w_r = self.omega_rated();
                 let q = if omega < self.omega_min {
@@ -200,7 +210,7 @@ impl GeneratorParameters {
     /// at the breakpoints).
     pub fn law_slope(&self, omega: f64) -> f64 {
         match self.mode {
-            Mode::RatedTorque => 0.0,
+            Mode::RatedTorque | Mode::TorqueDemand => 0.0,
             Mode::VariableSpeed => {
                 let w_r = self.omega_rated();
                 if omega < self.omega_min || self.law(omega) >= self.q2_max {
@@ -215,6 +225,17 @@ impl GeneratorParameters {
     }
 }
 
+impl GeneratorParameters {
+    /// The torque the generator moves to at speed `omega` (rad/s) under the external demand
+    /// `demand` (N·m): the demand in [`Mode::TorqueDemand`], the law otherwise.
+    pub fn target(&self, omega: f64, demand: f64) -> f64 {
+        match self.mode {
+            Mode::TorqueDemand => demand,
+            _ => self.law(omega),
+        }
+    }
+}
+
 /// The exact solution of `dq/dt = (q_law − q)/tau` after `h` seconds from `q`, with `q_law`
 /// held; `tau = 0` returns `q_law`.
 pub fn lag_step(q: f64, q_law: f64, tau: f64, h: f64) -> f64 {
@@ -225,29 +246,58 @@ pub fn lag_step(q: f64, q_law: f64, tau: f64, h: f64) -> f64 {
     }
 }
 
-/// A generator: parameters and the lagged torque state.
+/// A generator: parameters, the external torque demand and the lagged torque state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Generator {
     params: GeneratorParameters,
     q: f64,
+    demand: f64,
 }
 
 impl Generator {
-    /// A generator whose lag starts in equilibrium with the law at speed `omega`.
+    /// A generator whose lag starts in equilibrium with the law at speed `omega` (the demand,
+    /// used in [`Mode::TorqueDemand`], is the rated torque).
     pub fn new(params: GeneratorParameters, omega: f64) -> Result<Self, ValueError> {
+        Self::with_demand(params, omega, params.rated_torque())
+    }
+
+    /// A generator under the torque demand `demand` (N·m) whose lag starts in equilibrium with
+    /// its target at speed `omega`.
+    pub fn with_demand(
+        params: GeneratorParameters,
+        omega: f64,
+        demand: f64,
+    ) -> Result<Self, ValueError> {
         params.validate()?;
         check(true, "omega_gen", omega, "must be finite")?;
+        check(true, "Q2_demand", demand, "must be finite")?;
         Ok(Self {
             params,
-            q: params.law(omega),
+            q: params.target(omega, demand),
+            demand,
         })
     }
 
-    /// A generator with the lag state `q` (N·m).
-    pub fn with_state(params: GeneratorParameters, q: f64) -> Result<Self, ValueError> {
+    /// A generator with the lag state `q` (N·m) and the demand `demand` (N·m).
+    pub fn with_state(
+        params: GeneratorParameters,
+        q: f64,
+        demand: f64,
+    ) -> Result<Self, ValueError> {
         params.validate()?;
         check(true, "Q2", q, "must be finite")?;
-        Ok(Self { params, q })
+        check(true, "Q2_demand", demand, "must be finite")?;
+        Ok(Self { params, q, demand })
+    }
+
+    /// Set the external torque demand in N·m (used in [`Mode::TorqueDemand`]).
+    pub fn set_demand(&mut self, demand: f64) {
+        self.demand = demand;
+    }
+
+    /// The external torque demand in N·m.
+    pub fn demand(&self) -> f64 {
+        self.demand
     }
 
     /// The parameters.
@@ -260,13 +310,13 @@ impl Generator {
         self.q
     }
 
-    /// Electromagnetic torque `Q2` in N·m at generator speed `omega`: the law directly without
-    /// lag, the lag state with it.
+    /// Electromagnetic torque `Q2` in N·m at generator speed `omega`: the target (law or
+    /// demand) directly without lag, the lag state with it.
     pub fn torque(&self, omega: f64) -> f64 {
         if self.params.tau > 0.0 {
             self.q
         } else {
-            self.params.law(omega)
+            self.params.target(omega, self.demand)
         }
     }
 
@@ -275,9 +325,10 @@ impl Generator {
         self.params.efficiency * self.torque(omega) * omega
     }
 
-    /// Advance `h` seconds with the speed `omega` held (the law evaluated at the step start).
+    /// Advance `h` seconds with the speed `omega` and the demand held (the target evaluated at
+    /// the step start).
     pub fn step(&mut self, omega: f64, h: f64) {
-        let law = self.params.law(omega);
-        self.q = lag_step(self.q, law, self.params.tau, h);
+        let target = self.params.target(omega, self.demand);
+        self.q = lag_step(self.q, target, self.params.tau, h);
     }
 }

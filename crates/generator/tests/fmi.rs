@@ -77,7 +77,7 @@ fn bad_values_are_rejected_naming_the_variable() {
     let mut inst = instance();
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
-    let e = inst.set_integer(&[vr(Var::Mode)], &[3]).unwrap_err();
+    let e = inst.set_integer(&[vr(Var::Mode)], &[4]).unwrap_err();
     assert!(e.message.contains("mode"), "{}", e.message);
     let e = inst.set_real(&[vr(Var::PRated)], &[0.0]).unwrap_err();
     assert!(e.message.contains("P_rated"), "{}", e.message);

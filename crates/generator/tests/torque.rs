@@ -72,7 +72,7 @@ fn lag_matches_the_closed_form_exponential() {
         ..Default::default()
     };
     let target = params.rated_torque();
-    let mut g = Generator::with_state(params, 0.0).unwrap();
+    let mut g = Generator::with_state(params, 0.0, 0.0).unwrap();
     let h = 1e-3;
     for k in 1..=200 {
         g.step(150.0, h);
@@ -128,8 +128,35 @@ fn invalid_parameters_are_named() {
     .validate()
     .unwrap_err();
     assert_eq!(e.name, "n_rated");
-    assert!(Mode::from_code(3)
+    assert!(Mode::from_code(4)
         .unwrap_err()
         .to_string()
-        .contains("mode = 3"));
+        .contains("mode = 4"));
+}
+
+#[test]
+fn torque_demand_mode_follows_the_demand_through_the_lag() {
+    let params = GeneratorParameters {
+        mode: Mode::TorqueDemand,
+        tau: 0.1,
+        ..Default::default()
+    };
+    // starts in equilibrium with the demand, whatever the speed
+    let mut g = Generator::with_demand(params, 123.0, 5000.0).unwrap();
+    assert_eq!(g.torque(123.0), 5000.0);
+    g.set_demand(7000.0);
+    let h = 0.01;
+    for k in 1..=50 {
+        g.step(150.0, h);
+        let t = k as f64 * h;
+        // q(t) = 7000 + (5000 - 7000) e^{-t/tau}, independent of the speed
+        let exact = 7000.0 - 2000.0 * (-t / 0.1_f64).exp();
+        assert!((g.torque(150.0) - exact).abs() < 1e-9 * 7000.0, "t = {t}");
+    }
+    // without lag the torque is the demand itself; the speed law plays no part
+    let direct =
+        Generator::with_demand(GeneratorParameters { tau: 0.0, ..params }, 1.0, 6543.0).unwrap();
+    assert_eq!(direct.torque(1.0), 6543.0);
+    assert_eq!(direct.torque(500.0), 6543.0);
+    assert!(Mode::from_code(3).is_ok() && Mode::from_code(4).is_err());
 }

@@ -33,7 +33,7 @@ pub static INFO: ModelInfo = ModelInfo {
 };
 
 /// Version of the serialized state layout of [`GeneratorFmu`].
-pub const STATE_VERSION: u32 = 1;
+pub const STATE_VERSION: u32 = 2;
 
 /// The Generator FMU instance: parameters, present input and, from initialization on, the
 /// running [`Generator`].
@@ -41,6 +41,7 @@ pub const STATE_VERSION: u32 = 1;
 pub struct GeneratorFmu {
     params: GeneratorParameters,
     omega_gen: f64,
+    q2_demand: f64,
     sim: Option<Generator>,
     time: f64,
 }
@@ -71,7 +72,8 @@ impl GeneratorFmu {
     fn current(&self) -> ModelResult<Generator> {
         match self.sim {
             Some(g) => Ok(g),
-            None => Generator::new(self.params, self.omega_gen).map_err(value_error),
+            None => Generator::with_demand(self.params, self.omega_gen, self.q2_demand)
+                .map_err(value_error),
         }
     }
 
@@ -103,6 +105,7 @@ impl Model for GeneratorFmu {
         Self {
             params: GeneratorParameters::default(),
             omega_gen: crate::torque::OMEGA_RATED,
+            q2_demand: crate::torque::T_RATED,
             sim: None,
             time: 0.0,
         }
@@ -113,6 +116,7 @@ impl Model for GeneratorFmu {
         let p = &self.params;
         Ok(match var {
             Var::OmegaGen => self.omega_gen,
+            Var::Q2Demand => self.q2_demand,
             Var::Q2 => self.current()?.torque(self.omega_gen),
             Var::PEl => self.current()?.power(self.omega_gen),
             Var::PRated => p.p_rated,
@@ -137,6 +141,13 @@ impl Model for GeneratorFmu {
         }
         if var == Var::OmegaGen {
             self.omega_gen = value;
+            return Ok(());
+        }
+        if var == Var::Q2Demand {
+            self.q2_demand = value;
+            if let Some(g) = self.sim.as_mut() {
+                g.set_demand(value);
+            }
             return Ok(());
         }
         let (name, field) = self
@@ -172,7 +183,10 @@ impl Model for GeneratorFmu {
     }
 
     fn initialize(&mut self, start_time: f64) -> ModelResult<()> {
-        self.sim = Some(Generator::new(self.params, self.omega_gen).map_err(value_error)?);
+        self.sim = Some(
+            Generator::with_demand(self.params, self.omega_gen, self.q2_demand)
+                .map_err(value_error)?,
+        );
         self.time = start_time;
         Ok(())
     }
@@ -204,6 +218,7 @@ impl Model for GeneratorFmu {
             w.f64(x);
         }
         w.f64(self.omega_gen);
+        w.f64(self.q2_demand);
         w.f64(self.time);
         match &self.sim {
             None => w.bool(false),
@@ -238,6 +253,7 @@ fn decode(bytes: &[u8]) -> Result<GeneratorFmu, String> {
         efficiency: r.f64("efficiency")?,
     };
     let omega_gen = r.f64("omega_gen")?;
+    let q2_demand = r.f64("Q2_demand")?;
     let time = r.f64("time")?;
     let sim = if r.bool("initialized")? {
         Some(r.f64("Q2 lag state")?)
@@ -247,12 +263,13 @@ fn decode(bytes: &[u8]) -> Result<GeneratorFmu, String> {
     r.finish()?;
     params.validate().map_err(|e| e.to_string())?;
     let sim = match sim {
-        Some(q) => Some(Generator::with_state(params, q).map_err(|e| e.to_string())?),
+        Some(q) => Some(Generator::with_state(params, q, q2_demand).map_err(|e| e.to_string())?),
         None => None,
     };
     Ok(GeneratorFmu {
         params,
         omega_gen,
+        q2_demand,
         sim,
         time,
     })

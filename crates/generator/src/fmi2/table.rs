@@ -12,14 +12,16 @@ const CALC: Option<Initial> = Some(Initial::Calculated);
 fmi_layer::variable_table! {
     OmegaGen = 1, "omega_gen", real(OMEGA_RATED, "rad/s", None, None), Input, Continuous, None,
         "Generator-shaft speed (Gearbox.fmu output omega_gen)", [];
+    Q2Demand = 2, "Q2_demand", real(crate::torque::T_RATED, "N.m", None, None), Input, Continuous, None,
+        "Generator torque demanded by a turbine controller (Controller.fmu output Q_gen_demand); used in mode 3 only", [];
 
     Q2 = 10, "Q2", calculated("N.m", None), Output, Continuous, CALC,
-        "Electromagnetic torque on the generator shaft, positive braking. Direct feed-through from omega_gen without lag; with tau > 0 it depends only on the lag state (the declared dependency is then a superset)", [OmegaGen];
+        "Electromagnetic torque on the generator shaft, positive braking. Direct feed-through from omega_gen without lag; with tau > 0 it depends only on the lag state (the declared dependency is then a superset). In mode 3 the torque demand Q2_demand takes the law's place", [OmegaGen, Q2Demand];
     PEl = 11, "P_el", calculated("W", None), Output, Continuous, CALC,
-        "Electrical power efficiency*Q2*omega_gen", [OmegaGen];
+        "Electrical power efficiency*Q2*omega_gen", [OmegaGen, Q2Demand];
 
-    Mode = 100, "mode", Kind::Integer { start: Some(1), min: Some(1), max: Some(2) }, Parameter, Fixed, None,
-        "Torque law: 1 = rated torque, eq. 8 (T = 60000/(2 pi) P/n); 2 = k_opt omega^2 below rated speed, P_rated/omega above, capped at Q2_max, 0 below omega_min", [];
+    Mode = 100, "mode", Kind::Integer { start: Some(1), min: Some(1), max: Some(3) }, Parameter, Fixed, None,
+        "Torque law: 1 = rated torque, eq. 8 (T = 60000/(2 pi) P/n); 2 = k_opt omega^2 below rated speed, P_rated/omega above, capped at Q2_max, 0 below omega_min; 3 = follow the input Q2_demand (a controller's), through the lag tau", [];
     PRated = 101, "P_rated", real(P_RATED, "W", POS, None), Parameter, Fixed, None,
         "Rated power; must be > 0", [];
     NRated = 102, "n_rated", real(N_RATED, "rpm", POS, None), Parameter, Fixed, None,
