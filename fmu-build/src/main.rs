@@ -362,13 +362,15 @@ fn run() -> Result {
         println!("{}: {} ({})", fmu.crate_name, path.display(), (fmu.guid)());
     }
     if check || update {
-        return system::SYSTEM.check();
+        return system::SYSTEMS.iter().try_for_each(|s| s.check());
     }
     // The system files embed or reference every FMU: write them when all are packaged (with
     // `--only`, the others from an earlier run).
     let out_dir = target_dir(&root).join("fmu");
-    let (osp, ssp) = system::package(&system::SYSTEM, &out_dir)?;
-    println!("system: {} and {}", osp.display(), ssp.display());
+    for sys in system::SYSTEMS {
+        let (osp, ssp) = system::package(sys, &out_dir)?;
+        println!("system: {} and {}", osp.display(), ssp.display());
+    }
     Ok(())
 }
 

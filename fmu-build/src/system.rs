@@ -1,12 +1,19 @@
-//! The co-simulation system Rotor ↔ Gearbox ↔ Generator, named once.
+//! The co-simulation systems Rotor ↔ Gearbox ↔ Generator (↔ Controller), each named once.
 //!
-//! [`SYSTEM`] is the single source of the coupled system: its components (instance name and
+//! A [`System`] is the single source of a coupled system: its components (instance name and
 //! FMU), the connections between them, the system input (the wind), the outputs every master
-//! records and the default parameter values. From it `fmu-build` writes
+//! records and the default parameter values. [`SYSTEMS`] lists two:
 //!
-//! - `target/fmu/OspSystemStructure.xml`, the Open Simulation Platform system structure
-//!   (libcosim: `CosimExecution.from_osp_config_file`), FMU paths relative to the file;
-//! - `target/fmu/Drivetrain.ssp`, an SSP 1.0 archive (`SystemStructure.ssd` + `resources/*.fmu`)
+//! - [`SYSTEM`], `Drivetrain`: the turbine with its controller (ROSCO in `Controller.fmu`),
+//!   which sets the generator torque and the blade pitch;
+//! - [`OPEN_LOOP`], `DrivetrainOpenLoop`: no controller, the generator on its own
+//!   variable-speed law, the pitch fixed (the system of the drive-train studies below rated).
+//!
+//! From each `fmu-build` writes
+//!
+//! - `target/fmu/<osp_file>`, the Open Simulation Platform system structure (libcosim:
+//!   `CosimExecution.from_osp_config_file`), FMU paths relative to the file;
+//! - `target/fmu/<name>.ssp`, an SSP 1.0 archive (`SystemStructure.ssd` + `resources/*.fmu`)
 //!   for `fmpy.ssp.simulation.simulate_ssp`, the wind a system input connector;
 //!
 //! checks every name against the FMUs' variable tables before writing, and reads both files
@@ -58,7 +65,8 @@ pub struct Component {
     pub name: &'static str,
     /// `modelIdentifier` of the FMU: the file is `<fmu>.fmu`.
     pub fmu: &'static str,
-    /// Default parameter values of the system (start values set before initialization).
+    /// Default parameter values of the system (start values set before initialization), and
+    /// start values of inputs that nothing drives.
     pub parameters: &'static [(&'static str, Value)],
     /// Outputs exposed as SSP connectors (recorded by fmpy) besides the connected ones.
     pub recorded: &'static [&'static str],
@@ -68,15 +76,18 @@ pub struct Component {
 pub struct System {
     /// SSD system name and SSP file stem.
     pub name: &'static str,
+    /// File name of the OSP system structure.
+    pub osp_file: &'static str,
     /// One line of description.
     pub description: &'static str,
     /// Components, in the order the masters instantiate them.
     pub components: &'static [Component],
     /// `(from component, output) → (to component, input)`.
     pub connections: &'static [(Endpoint, Endpoint)],
-    /// System inputs: `(connector name, unit, component, input)`. In the SSP each is a system
-    /// input connector connected to the component input; in OSP (which has no system inputs)
-    /// the input stays unconnected and the master sets it through a manipulator.
+    /// System inputs: `(connector name, unit, component, input)`. In the SSP each name is one
+    /// system input connector, connected to every component input listed with it; in OSP
+    /// (which has no system inputs) the inputs stay unconnected and the master sets them
+    /// through a manipulator.
     pub inputs: &'static [(&'static str, &'static str, &'static str, &'static str)],
     /// Fixed communication step size of the masters, in s.
     pub step_size: f64,
@@ -84,15 +95,86 @@ pub struct System {
     pub stop_time: f64,
 }
 
-/// Rotor ↔ Gearbox ↔ Generator.
+/// Rotor ↔ Gearbox ↔ Generator with the turbine controller: ROSCO in `Controller.fmu`
+/// demands the generator torque (Generator.fmu in mode 3 follows it with a 20 ms lag) and the
+/// blade pitch (the Rotor's `pitch`, no actuator model).
+///
+/// The controller measures the speeds from the Gearbox, the torque and electrical power from
+/// the Generator and the wind (the same system input as the Rotor's). Its `pitch` input, which
+/// ROSCO reads only at its first call, stays at the initial pitch: the fine pitch −6° of the
+/// tuning (`controller/DISCON.IN`, `PC_FinePit`). The gearbox starts at the steady
+/// below-rated point at 8 m/s: the tuned optimal tip-speed ratio 9 gives
+/// `omega_rotor_start = 9 · 8 / 38.5 = 1.870 rad/s`; `preload` and `beta` as in [`OPEN_LOOP`].
+pub static SYSTEM: System = System {
+    name: "Drivetrain",
+    osp_file: "OspSystemStructure.xml",
+    description: "Rotor (BEM aerodynamics) driving the flexible drive train (Gearbox) braked by the generator, under ROSCO (Controller) setting generator torque and blade pitch",
+    components: &[
+        Component {
+            name: "rotor",
+            fmu: "Rotor",
+            parameters: &[],
+            recorded: &["P_aero", "tsr", "thrust"],
+        },
+        Component {
+            name: "gearbox",
+            fmu: "Gearbox",
+            parameters: &[
+                ("preload", Value::Boolean(true)),
+                ("omega_rotor_start", Value::Real(1.870)),
+                ("beta", Value::Real(1e-3)),
+            ],
+            recorded: &["M", "delta", "delta_sync", "delta_vib"],
+        },
+        Component {
+            name: "generator",
+            fmu: "Generator",
+            parameters: &[("mode", Value::Integer(3)), ("tau", Value::Real(0.02))],
+            recorded: &[],
+        },
+        Component {
+            name: "controller",
+            fmu: "Controller",
+            parameters: &[("dt", Value::Real(0.01)), ("pitch", Value::Real(FINE_PITCH))],
+            recorded: &[],
+        },
+    ],
+    connections: &[
+        (("rotor", "Q1"), ("gearbox", "Q1")),
+        (("generator", "Q2"), ("gearbox", "Q2")),
+        (("gearbox", "omega_rotor"), ("rotor", "omega")),
+        (("gearbox", "omega_gen"), ("generator", "omega_gen")),
+        (("gearbox", "omega_gen"), ("controller", "omega_gen")),
+        (("gearbox", "omega_rotor"), ("controller", "omega_rotor")),
+        (("generator", "Q2"), ("controller", "Q_gen")),
+        (("generator", "P_el"), ("controller", "P_el")),
+        (("controller", "Q_gen_demand"), ("generator", "Q2_demand")),
+        (("controller", "pitch_demand"), ("rotor", "pitch")),
+    ],
+    inputs: &[
+        ("v_wind", "m/s", "rotor", "v"),
+        ("v_wind", "m/s", "controller", "v_wind"),
+    ],
+    step_size: 0.01,
+    stop_time: 60.0,
+};
+
+/// The fine pitch of the tuned controller, −6° in rad (`PC_FinePit` of `controller/DISCON.IN`).
+pub const FINE_PITCH: f64 = -0.10472;
+
+/// Both systems, the controlled one first.
+pub static SYSTEMS: &[&System] = &[&SYSTEM, &OPEN_LOOP];
+
+/// Rotor ↔ Gearbox ↔ Generator without a controller.
 ///
 /// Defaults: the generator follows the variable-speed law (`mode = 2`); the gearbox starts at
 /// the steady operating point at 8 m/s (`omega_rotor_start = 1.357 rad/s`, where the rotor
 /// torque equals N times the k·ω² generator torque; `preload`: deflected under the initial
 /// torques) with light stiffness-proportional damping `beta = 1e-3 s` (2.6 % of critical at the
 /// 8.2 Hz first elastic mode), so that a run settles in seconds instead of ringing undamped.
-pub static SYSTEM: System = System {
-    name: "Drivetrain",
+pub static OPEN_LOOP: System = System {
+    name: "DrivetrainOpenLoop",
+    osp_file: "OspSystemStructure_OpenLoop.xml",
     description: "Rotor (BEM aerodynamics) driving the flexible drive train (Gearbox) braked by the generator torque law",
     components: &[
         Component {
@@ -129,16 +211,13 @@ pub static SYSTEM: System = System {
     stop_time: 60.0,
 };
 
-/// File name of the OSP system structure.
-pub const OSP_FILE: &str = "OspSystemStructure.xml";
-
 fn ssp_file(sys: &System) -> String {
     format!("{}.ssp", sys.name)
 }
 
 /// The variable table of the FMU with `modelIdentifier` `id`.
 fn variables_of(id: &str) -> Option<&'static [Variable]> {
-    let tables: [(&str, &'static [Variable]); 3] = [
+    let tables: [(&str, &'static [Variable]); 4] = [
         (
             gearbox::fmi2::GearboxFmu::info().model_identifier,
             gearbox::fmi2::GearboxFmu::variables(),
@@ -150,6 +229,10 @@ fn variables_of(id: &str) -> Option<&'static [Variable]> {
         (
             generator::fmi2::GeneratorFmu::info().model_identifier,
             generator::fmi2::GeneratorFmu::variables(),
+        ),
+        (
+            controller::fmi2::ControllerFmu::info().model_identifier,
+            controller::fmi2::ControllerFmu::variables(),
         ),
     ];
     tables.iter().find(|(i, _)| *i == id).map(|(_, v)| *v)
@@ -221,8 +304,16 @@ impl System {
             for &(p, value) in c.parameters {
                 match self.variable(c.name, p) {
                     Ok(var) => {
-                        if var.causality != Causality::Parameter {
-                            problems.push(format!("{}.{p} is not a parameter", c.name));
+                        // Start values of parameters, or of inputs that no connection drives.
+                        let driven_input =
+                            var.causality == Causality::Input && driven.contains(&(c.name, p));
+                        if !matches!(var.causality, Causality::Parameter | Causality::Input)
+                            || driven_input
+                        {
+                            problems.push(format!(
+                                "{}.{p} is neither a parameter nor an undriven input",
+                                c.name
+                            ));
                         }
                         if var.kind.var_type() != value.var_type() {
                             problems.push(format!("{}.{p}: value of the wrong type", c.name));
@@ -345,7 +436,12 @@ name=\"{}\" version=\"1.0\" generationTool=\"fmu-build\">\n",
             self.name, self.description
         ));
         s.push_str("    <ssd:Connectors>\n");
+        let mut declared: Vec<&str> = Vec::new();
         for &(name, unit, _, _) in self.inputs {
+            if declared.contains(&name) {
+                continue;
+            }
+            declared.push(name);
             s.push_str(&format!(
                 "      <ssd:Connector name=\"{name}\" kind=\"input\"><ssc:Real unit=\"{unit}\"/></ssd:Connector>\n"
             ));
@@ -519,7 +615,7 @@ pub fn package(sys: &System, fmu_dir: &Path) -> Result<(std::path::PathBuf, std:
             ));
         }
     }
-    let osp = fmu_dir.join(OSP_FILE);
+    let osp = fmu_dir.join(sys.osp_file);
     std::fs::write(&osp, sys.osp_xml()).map_err(|e| format!("{}: {e}", osp.display()))?;
     verify_osp(sys, &osp)?;
     let ssp = fmu_dir.join(ssp_file(sys));
@@ -533,18 +629,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_system_is_consistent_with_the_variable_tables() {
-        SYSTEM.check().unwrap();
+    fn the_systems_are_consistent_with_the_variable_tables() {
+        for sys in SYSTEMS {
+            sys.check().unwrap();
+        }
+    }
+
+    #[test]
+    fn the_wind_is_one_system_connector_driving_rotor_and_controller() {
+        let ssd = SYSTEM.ssd_xml();
+        let declared = "<ssd:Connector name=\"v_wind\" kind=\"input\">";
+        assert_eq!(ssd.matches(declared).count(), 1);
+        assert!(ssd.contains("startConnector=\"v_wind\" endElement=\"rotor\" endConnector=\"v\""));
+        assert!(ssd.contains(
+            "startConnector=\"v_wind\" endElement=\"controller\" endConnector=\"v_wind\""
+        ));
+        assert_ne!(SYSTEM.osp_file, OPEN_LOOP.osp_file);
     }
 
     #[test]
     fn every_connection_appears_once_in_both_files() {
-        let (osp, ssd) = (SYSTEM.osp_xml(), SYSTEM.ssd_xml());
-        for &((fc, fv), (tc, tv)) in SYSTEM.connections {
-            let o = format!("<Variable simulator=\"{fc}\" name=\"{fv}\"/>\n      <Variable simulator=\"{tc}\" name=\"{tv}\"/>");
-            assert_eq!(osp.matches(&o).count(), 1, "{o}");
-            let s = format!("startElement=\"{fc}\" startConnector=\"{fv}\" endElement=\"{tc}\" endConnector=\"{tv}\"");
-            assert_eq!(ssd.matches(&s).count(), 1, "{s}");
+        for sys in SYSTEMS {
+            let (osp, ssd) = (sys.osp_xml(), sys.ssd_xml());
+            for &((fc, fv), (tc, tv)) in sys.connections {
+                let o = format!("<Variable simulator=\"{fc}\" name=\"{fv}\"/>\n      <Variable simulator=\"{tc}\" name=\"{tv}\"/>");
+                assert_eq!(osp.matches(&o).count(), 1, "{o}");
+                let s = format!("startElement=\"{fc}\" startConnector=\"{fv}\" endElement=\"{tc}\" endConnector=\"{tv}\"");
+                assert_eq!(ssd.matches(&s).count(), 1, "{s}");
+            }
         }
     }
 
@@ -552,6 +664,7 @@ mod tests {
     fn a_bad_name_is_reported() {
         let bad = System {
             name: "Bad",
+            osp_file: "Bad.xml",
             description: "",
             components: SYSTEM.components,
             connections: &[
