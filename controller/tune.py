@@ -1,7 +1,7 @@
 """Tune NREL's ROSCO for the Rotor ↔ Gearbox ↔ Generator turbine with ROSCO's own toolbox.
 
     .venv/bin/python controller/tune.py            # writes controller/DISCON.IN
-    .venv/bin/python controller/tune.py --check    # fails when the committed DISCON.IN is stale
+    .venv/bin/python controller/tune.py --check    # fails when the committed files are stale
 
 Inputs, all from this repository:
 
@@ -21,7 +21,8 @@ the gear ratio from the Rotor's and Gearbox's defaults, the Cp/Ct/Cq surfaces fr
 Efficiencies are 100 % (the toolbox wants percent): the Gearbox is lossless and the Generator's
 default efficiency is 1. ``Controller.tune_controller`` then computes the gains, and
 ``write_DISCON`` writes ``controller/DISCON.IN`` (with ``PerfFileName`` pointing at the Cp file
-beside it).
+beside it); the toolbox's steady operating schedule goes to
+``controller/rosco_operating_points.csv``.
 """
 
 from __future__ import annotations
@@ -35,11 +36,14 @@ import sys
 import tempfile
 import xml.etree.ElementTree as ET
 
+import numpy as np
+
 HERE = pathlib.Path(__file__).resolve().parent
 REPO = HERE.parent
 CP_FILE = HERE / "Cp_Ct_Cq.txt"
 YAML_FILE = HERE / "tune.yaml"
 DISCON_FILE = HERE / "DISCON.IN"
+OP_FILE = HERE / "rosco_operating_points.csv"
 
 # Rotor.fmu defaults (crates/rotor/src/fmi2/table.rs): tip radius, hub radius, air density.
 ROTOR_RADIUS = 38.5  # m
@@ -119,10 +123,27 @@ def tune(out: pathlib.Path, gearbox_xml: pathlib.Path) -> dict:
     ctrl.tune_controller(turbine)
     ros_utilities.write_DISCON(turbine, ctrl, param_file=str(out), txt_filename=CP_FILE.name)
     return {
+        "operating_points": {
+            "v": np.asarray(ctrl.v), "omega_rotor": np.asarray(ctrl.omega_op),
+            "pitch": np.asarray(ctrl.pitch_op), "tsr": np.asarray(ctrl.TSR_op),
+            "power": np.asarray(ctrl.power_op), "cp": np.asarray(ctrl.Cp_op).ravel(),
+        },
         "J_total": j_total, "N": ratio, "TSR_opt": turbine.Cp.TSR_opt,
         "Cp_max": turbine.Cp.max, "pitch_opt_deg": math.degrees(turbine.Cp.pitch_opt),
         "rated_torque": turbine.rated_torque, "turbine": turbine, "controller": ctrl,
     }
+
+
+def write_operating_points(path: pathlib.Path, op: dict) -> None:
+    """The toolbox's steady operating schedule (``Controller.v``, ``omega_op``, ``pitch_op``,
+    ``TSR_op``, ``power_op``, ``Cp_op`` after ``tune_controller``) as CSV."""
+    cols = ["v", "omega_rotor", "pitch", "tsr", "power", "cp"]
+    lines = ["# ROSCO toolbox steady operating points of the tuned controller (controller/tune.py)",
+             "# v [m/s], omega_rotor [rad/s], pitch [rad], tsr [-], power [W], cp [-]",
+             ",".join(cols)]
+    for row in zip(*(op[c] for c in cols)):
+        lines.append(",".join(f"{float(x):.6g}" for x in row))
+    path.write_text("\n".join(lines) + "\n")
 
 
 def _body(path: pathlib.Path) -> list[str]:
@@ -150,15 +171,17 @@ def main(argv=None) -> int:
     print(f"J = {info['J_total']:.6g} kg.m2, N = {info['N']:.6g}, TSR_opt = {info['TSR_opt']:.4g}, "
           f"Cp_max = {info['Cp_max']:.4g} at pitch {info['pitch_opt_deg']:.3g} deg, "
           f"rated torque {info['rated_torque']:.6g} N.m (generator side)")
+    op_target = target.parent / OP_FILE.name
+    write_operating_points(op_target, info["operating_points"])
     if args.check:
-        same = _body(target) == _body(DISCON_FILE)
+        same = _body(target) == _body(DISCON_FILE) and op_target.read_text() == OP_FILE.read_text()
         tmp.cleanup()
         if not same:
             print("controller/DISCON.IN is stale: run controller/tune.py", file=sys.stderr)
             return 1
         print("controller/DISCON.IN is current")
         return 0
-    print(f"wrote {target}")
+    print(f"wrote {target} and {op_target}")
     return 0
 
 

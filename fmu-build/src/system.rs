@@ -101,8 +101,8 @@ pub struct System {
 ///
 /// The controller measures the speeds from the Gearbox, the torque and electrical power from
 /// the Generator and the wind (the same system input as the Rotor's). Its `pitch` input, which
-/// ROSCO reads only at its first call, stays at the initial pitch: the fine pitch −6° of the
-/// tuning (`controller/DISCON.IN`, `PC_FinePit`). The gearbox starts at the steady
+/// ROSCO reads only at its first call, stays at the initial pitch: the fine pitch 0 of the
+/// tuning (`controller/DISCON.IN`, `PC_FinePit`), the Rotor's design pitch. The gearbox starts at the steady
 /// below-rated point at 8 m/s: the tuned optimal tip-speed ratio 9 gives
 /// `omega_rotor_start = 9 · 8 / 38.5 = 1.870 rad/s`; `preload` and `beta` as in [`OPEN_LOOP`].
 pub static SYSTEM: System = System {
@@ -159,8 +159,8 @@ pub static SYSTEM: System = System {
     stop_time: 60.0,
 };
 
-/// The fine pitch of the tuned controller, −6° in rad (`PC_FinePit` of `controller/DISCON.IN`).
-pub const FINE_PITCH: f64 = -0.10472;
+/// The fine pitch of the tuned controller in rad (`PC_FinePit` of `controller/DISCON.IN`).
+pub const FINE_PITCH: f64 = 0.0;
 
 /// Both systems, the controlled one first.
 pub static SYSTEMS: &[&System] = &[&SYSTEM, &OPEN_LOOP];
