@@ -35,11 +35,11 @@ controller_params:
   Fl_Mode: 0
   Flp_Mode: 0
   TD_Mode: 0
-  zeta_pc: [1.0]
-  omega_pc: [0.2]
+  zeta_pc: [0.7]
+  omega_pc: [0.7]
   U_pc: [14.0]
   zeta_vs: 0.7
-  omega_vs: 0.2
+  omega_vs: 0.4
   max_torque_factor: 1.1
   # Fine pitch 0: the Rotor's design pitch, at which it makes 1.5 MW at 11.5 m/s and rated speed.
   # The Cp optimum lies at -6 deg (Cp 0.473 against 0.382 at 0 deg, both at TSR 9), but at -6 deg

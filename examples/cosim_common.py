@@ -440,3 +440,18 @@ def example_main(master: str, argv=None) -> int:
     )
     print(f"plot: {out}")
     return 0
+
+
+def for_system(system: str):
+    """This module's functions bound to one system (``"closed"`` or ``"open"``), as a namespace:
+    ``for_system("open").run_libcosim(wind, 10.0)``."""
+    import functools
+    import types
+
+    _files(system)
+    bound = {name: functools.partial(globals()[name], system=system) for name in (
+        "osp_path", "ssp_path", "require_system_files", "step_size", "connections",
+        "system_parameters", "recorded", "wind_inputs", "run_fmpy", "run_libcosim")}
+    return types.SimpleNamespace(
+        **bound, system=system, RECORDED=recorded(system), OSP_NS=OSP_NS, _typed=_typed,
+        fmu_dir=fmu_dir, plot=plot)

@@ -1,8 +1,9 @@
-"""The co-simulation system Rotor ↔ Gearbox ↔ Generator in both masters.
+"""The co-simulation system Rotor ↔ Gearbox ↔ Generator without a controller, in both masters.
 
-The system files (``target/fmu/OspSystemStructure.xml``, ``target/fmu/Drivetrain.ssp``) are written
-by ``cargo run --release -p fmu-build`` from ``fmu-build/src/system.rs``; the runners live in
-``examples/cosim_common.py`` and the wind in ``examples/wind.py``.
+The system files (``target/fmu/OspSystemStructure_OpenLoop.xml``,
+``target/fmu/DrivetrainOpenLoop.ssp``) are written by ``cargo run --release -p fmu-build`` from
+``fmu-build/src/system.rs``; the runners live in ``examples/cosim_common.py`` and the wind in
+``examples/wind.py``. The system under the controller is tested in ``test_controller_loop.py``.
 
 Expected values are derived independently of the coupled run: the steady operating point by
 bisection on the companion models run standalone (Rotor.fmu and Generator.fmu through fmpy's
@@ -27,8 +28,10 @@ REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
 EXAMPLES = REPO_ROOT / "examples"
 sys.path.insert(0, str(EXAMPLES))
 
-import cosim_common as cc  # noqa: E402
+import cosim_common  # noqa: E402
 import wind as wind_mod  # noqa: E402
+
+cc = cosim_common.for_system("open")
 
 V_STEADY = 8.0  # m/s, below rated (11.5 m/s)
 
