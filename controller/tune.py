@@ -147,9 +147,8 @@ def write_operating_points(path: pathlib.Path, op: dict) -> None:
 
 
 def _body(path: pathlib.Path) -> list[str]:
-    """The file without its date line (write_DISCON stamps the date)."""
-    return [line for line in path.read_text().splitlines() if "Written on" not in line
-            and "Generated with" not in line]
+    """The file without its comment lines (write_DISCON stamps the date in one)."""
+    return [line for line in path.read_text().splitlines() if not line.startswith("!")]
 
 
 def main(argv=None) -> int:

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The closed loop's figures in docs/controller.md and docs/cosimulation.md, through libcosim:
 
-- ``docs/figures/turbulent_16A.png``: 10 minutes above rated in a turbulent wind (IEC 61400-1
-  class A, 16 m/s mean, Kaimal, pyconturb seed 1): wind, speeds, pitch, Q1, M, Q2, P_el, δ;
+- ``docs/figures/turbulent_16B.png``: 10 minutes above rated in a turbulent wind (IEC 61400-1
+  class B, 16 m/s mean, Kaimal, pyconturb seed 1): wind, speeds, pitch, Q1, M, Q2, P_el, δ;
 - ``docs/figures/operating_curve.png``: the system's steady rotor speed, pitch and electrical
   power against wind speed, beside ROSCO's own steady operating points from its toolbox
   (``controller/rosco_operating_points.csv``, written by ``controller/tune.py``).
@@ -101,12 +101,14 @@ def main(argv=None) -> int:
     ap.add_argument("--stop-time", type=float, default=600.0, help="turbulent run length in s")
     ap.add_argument("--settle", type=float, default=120.0, help="length of each steady run in s")
     ap.add_argument("--only", choices=["turbulent", "curve"], help="make one figure only")
+    ap.add_argument("--turbulence-class", default="B", choices=["A", "B", "C"])
     args = ap.parse_args(argv)
     cc.require_system_files()
     if args.only in (None, "turbulent"):
-        w = wind_mod.Turbulent(16.0, "A", 1)
+        cls = args.turbulence_class
+        w = wind_mod.Turbulent(16.0, cls, 1)
         r = cc.run_libcosim(w, args.stop_time, start_values(w(0.0)), progress=True)
-        png = cc.plot(r, w, args.out / "turbulent_16A.png", "Drivetrain under ROSCO in libcosim")
+        png = cc.plot(r, w, args.out / f"turbulent_16{cls}.png", "Drivetrain under ROSCO in libcosim")
         m = r["time"] > 30.0
         wg = r["gearbox.omega_gen"][m] / (1800 * np.pi / 30)
         print(f"{png}: omega_gen {wg.min():.4f}..{wg.max():.4f} of rated, mean P_el "

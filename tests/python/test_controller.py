@@ -11,10 +11,10 @@ call.
 
 from __future__ import annotations
 
-import os
 import pathlib
 import shutil
-import tempfile
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -192,3 +192,10 @@ def test_a_missing_library_is_an_error_naming_it(fmu, monkeypatch):
         s.fmu.exitInitializationMode()
     assert any("/nonexistent/libdiscon.so" in m[2] for m in s.messages), s.messages
     s.free()
+
+
+def test_the_committed_tuning_is_what_the_toolbox_makes_of_the_committed_inputs():
+    """controller/tune.py --check re-tunes from controller/Cp_Ct_Cq.txt and tune.yaml."""
+    proc = subprocess.run([sys.executable, str(REPO / "controller" / "tune.py"), "--check"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
