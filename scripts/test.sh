@@ -11,6 +11,7 @@ cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets --release -- -D warnings
 echo "== fmu-build (the FMUs under test are the current sources)"
+./scripts/venv.sh  # Controller.fmu bundles ROSCO's libdiscon.so from the venv's rosco wheel
 cargo run --release -q -p fmu-build
 echo "== cargo test"
 cargo test --workspace --release
