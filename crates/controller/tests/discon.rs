@@ -194,3 +194,54 @@ fn two_controllers_are_independent_and_run_in_parallel_threads() {
         - pitch.iter().cloned().fold(f64::MAX, f64::min);
     assert!(span > 1e-3, "pitch did not respond: span {span} rad");
 }
+
+#[test]
+fn fmu_states_that_would_need_the_library_memory_are_refused() {
+    let lib = need_rosco!();
+    let mut m = ControllerFmu::new();
+    m.set_files(&lib, discon_in());
+    // before initialization a state is plain data and round-trips
+    let before = ControllerFmu::deserialize(&m.serialize()).unwrap();
+    assert_eq!(before.serialize(), m.serialize());
+    m.initialize(0.0).unwrap();
+    m.do_step(0.0, 0.01).unwrap();
+    m.do_step(0.01, 0.01).unwrap();
+    // a serialized state after initialization cannot carry ROSCO's static memory
+    let e = ControllerFmu::deserialize(&m.serialize()).unwrap_err();
+    assert!(e.message.contains("cannot be restored"), "{}", e.message);
+    // an in-memory copy may be set back only while the library has not moved on
+    let snapshot = m.clone();
+    m.do_step(0.02, 0.01).unwrap();
+    let mut restored = snapshot.clone();
+    let e = restored.do_step(0.02, 0.01).unwrap_err();
+    assert!(e.message.contains("set back"), "{}", e.message);
+    // the instance itself goes on
+    m.do_step(0.03, 0.01).unwrap();
+    assert_eq!(
+        m.get_integer(controller::fmi2::table::Var::Calls as u32)
+            .unwrap(),
+        4
+    );
+}
+
+#[test]
+fn several_calls_per_step_when_dt_is_below_the_step() {
+    let lib = need_rosco!();
+    let mut m = ControllerFmu::new();
+    m.set_files(&lib, discon_in());
+    m.set_real(controller::fmi2::table::Var::Dt as u32, 0.005)
+        .unwrap();
+    m.initialize(0.0).unwrap(); // call 0 at t = 0
+    m.do_step(0.0, 0.02).unwrap(); // samples 0.005, 0.010, 0.015 in [0, 0.02)
+    assert_eq!(
+        m.get_integer(controller::fmi2::table::Var::Calls as u32)
+            .unwrap(),
+        4
+    );
+    m.do_step(0.02, 0.02).unwrap(); // 0.020 .. 0.035
+    assert_eq!(
+        m.get_integer(controller::fmi2::table::Var::Calls as u32)
+            .unwrap(),
+        8
+    );
+}
