@@ -5,8 +5,9 @@
 //! A DISCON library (ROSCO's `libdiscon.so` is Fortran) keeps all controller state in static
 //! memory, so one loaded image is one controller; the dynamic loader hands the same image to a
 //! second `dlopen` of the same file. Each [`Discon`] therefore loads its own copy: the library
-//! is copied to a file of a unique name in the temporary directory, loaded from there, and the
-//! file is removed at once (the mapping stays). The loader tells images apart by file (device
+//! is copied to a file of a unique name in the temporary directory (or, where that does not
+//! allow loading code, beside the library), loaded from there, and the file is removed at once
+//! (the mapping stays). The loader tells images apart by file (device
 //! and inode) and by the name asked for, so each copy is a separate image with its own static
 //! memory.
 //!
@@ -82,6 +83,44 @@ fn load(path: &Path) -> Result<libloading::Library, String> {
         .map_err(|e| format!("cannot load {}: {e}", path.display()))
 }
 
+/// Copy `library` to a file of a unique name, load the copy and remove the file. The
+/// temporary directory comes first; where it does not allow loading code (mounted `noexec`),
+/// the library's own directory (an FMU's unpacked `resources/`).
+fn private_image(library: &Path) -> Result<libloading::Library, String> {
+    let stem = library
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "discon".into());
+    let mut dirs = vec![std::env::temp_dir()];
+    if let Some(d) = library.parent() {
+        dirs.push(d.to_path_buf());
+    }
+    let mut errors = Vec::new();
+    for dir in dirs {
+        let n = COPIES.fetch_add(1, Ordering::Relaxed);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.subsec_nanos())
+            .unwrap_or(0);
+        let copy = dir.join(format!(".{stem}-{}-{n}-{nanos}.so", std::process::id()));
+        if let Err(e) = std::fs::copy(library, &copy) {
+            errors.push(format!("cannot copy it to {}: {e}", copy.display()));
+            continue;
+        }
+        let image = load(&copy);
+        let _ = std::fs::remove_file(&copy);
+        match image {
+            Ok(image) => return Ok(image),
+            Err(e) => errors.push(e),
+        }
+    }
+    Err(format!(
+        "cannot load a private image of {} (one per instance): {}",
+        library.display(),
+        errors.join("; ")
+    ))
+}
+
 impl Discon {
     /// Load a private image of the DISCON library at `library` that will read its parameters
     /// from `infile` (ROSCO: `DISCON.IN`) and name its output files after `outname`.
@@ -107,29 +146,7 @@ impl Discon {
         let outname_c =
             CString::new(outname).map_err(|_| "output name contains a NUL byte".to_string())?;
         let anchor = load(library)?;
-        let n = COPIES.fetch_add(1, Ordering::Relaxed);
-        let stem = library
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "discon".into());
-        let copy = std::env::temp_dir().join(format!(
-            "{stem}-{}-{n}-{}.so",
-            std::process::id(),
-            std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map(|d| d.subsec_nanos())
-                .unwrap_or(0)
-        ));
-        std::fs::copy(library, &copy).map_err(|e| {
-            format!(
-                "cannot copy {} to {} (a private image per instance): {e}",
-                library.display(),
-                copy.display()
-            )
-        })?;
-        let image = load(&copy);
-        let _ = std::fs::remove_file(&copy);
-        let image = image?;
+        let image = private_image(library)?;
         // SAFETY: `DISCON` is declared by the Bladed interface with exactly the signature of
         // `DisconFn` (ROSCO: `BIND(C, NAME='DISCON')` with a REAL(C_FLOAT) array, an
         // INTEGER(C_INT) and three C_CHAR strings). The pointer is used only while the image is
