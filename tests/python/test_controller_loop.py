@@ -67,6 +67,31 @@ def optimum():
 
 
 # ---------------------------------------------------------------------------------------------
+# The system files
+
+
+def test_the_controller_closes_the_loop_in_both_files():
+    import zipfile
+
+    expected = {
+        ("rotor", "Q1", "gearbox", "Q1"), ("generator", "Q2", "gearbox", "Q2"),
+        ("gearbox", "omega_rotor", "rotor", "omega"),
+        ("gearbox", "omega_gen", "generator", "omega_gen"),
+        ("gearbox", "omega_gen", "controller", "omega_gen"),
+        ("gearbox", "omega_rotor", "controller", "omega_rotor"),
+        ("generator", "Q2", "controller", "Q_gen"), ("generator", "P_el", "controller", "P_el"),
+        ("controller", "Q_gen_demand", "generator", "Q2_demand"),
+        ("controller", "pitch_demand", "rotor", "pitch"),
+    }
+    assert set(cc.connections()) == expected and len(cc.connections()) == len(expected)
+    assert sorted(cc.wind_inputs()) == [("controller", "v_wind"), ("rotor", "v")]
+    with zipfile.ZipFile(cc.ssp_path()) as z:
+        assert "resources/Controller.fmu" in z.namelist()
+    params = cc.system_parameters()
+    assert params["generator.mode"] == 3 and params["generator.tau"] > 0
+
+
+# ---------------------------------------------------------------------------------------------
 # Above rated, turbulent
 
 
