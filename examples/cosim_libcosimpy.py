@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Run the Drivetrain system (Rotor <-> Gearbox <-> Generator) in libcosim's fixed-step master
-(libcosimpy), loaded from target/fmu/OspSystemStructure.xml; the wind is set on rotor.v before
-every step through an override manipulator.
+"""Run the Drivetrain system (Rotor <-> Gearbox <-> Generator under the ROSCO Controller; with
+--system open, without it) in libcosim's fixed-step master (libcosimpy), loaded from
+target/fmu/OspSystemStructure.xml; the wind is set on rotor.v and controller.v_wind before every
+step through an override manipulator.
 
     cargo run --release -p fmu-build          # writes the FMUs and the system files
     .venv/bin/python examples/cosim_libcosimpy.py --wind gust:8:12:5 --stop-time 20 -o target/gust.png
 
-Options: --wind constant:V | gust:V0:V1:T0[:DURATION] | csv:PATH, --stop-time, --output,
---set COMPONENT.VAR=VALUE. See docs/cosimulation.md.
+Options: --wind constant:V | gust:V0:V1:T0[:DURATION] | csv:PATH | turbulent:MEAN:CLASS[:SEED],
+--system closed|open, --stop-time, --output, --set COMPONENT.VAR=VALUE. See docs/cosimulation.md.
 """
 
 import pathlib
