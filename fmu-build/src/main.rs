@@ -15,6 +15,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+mod resources;
 mod system;
 
 use fmi_layer::{check_table, documentation_html, guid, model_description_xml, Model};
@@ -39,6 +40,8 @@ struct Fmu {
     docs3: fn() -> String,
     /// The committed copy of `modelDescription.xml`, relative to the workspace root.
     committed_xml: Option<&'static str>,
+    /// Files under `resources/` (paths inside the archive), given the workspace root.
+    resources: fn(&Path) -> Result<Vec<resources::Entry>>,
 }
 
 /// What differs between the FMI versions an FMU is packaged for: everything else (the model,
@@ -101,7 +104,13 @@ impl Fmu {
             guid: guid::<M>,
             check: check_table::<M>,
             committed_xml,
+            resources: resources::none,
         }
+    }
+
+    fn with_resources(mut self, resources: fn(&Path) -> Result<Vec<resources::Entry>>) -> Fmu {
+        self.resources = resources;
+        self
     }
 }
 
@@ -114,6 +123,8 @@ fn fmus() -> Vec<Fmu> {
         ),
         Fmu::of::<rotor::fmi2::RotorFmu>("rotor-fmu", None),
         Fmu::of::<generator::fmi2::GeneratorFmu>("generator-fmu", None),
+        Fmu::of::<controller::fmi2::ControllerFmu>("controller-fmu", None)
+            .with_resources(resources::controller),
     ]
 }
 
@@ -206,7 +217,15 @@ fn check_exports(so: &Path, exports: &[&str]) -> Result {
     Ok(())
 }
 
-fn write_fmu(path: &Path, dir: &str, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result {
+fn write_fmu(
+    path: &Path,
+    dir: &str,
+    id: &str,
+    xml: &str,
+    docs: &str,
+    so: &[u8],
+    extra: &[resources::Entry],
+) -> Result {
     let file = std::fs::File::create(path)
         .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
@@ -218,6 +237,12 @@ fn write_fmu(path: &Path, dir: &str, id: &str, xml: &str, docs: &str, so: &[u8])
         ("documentation/index.html".into(), docs.as_bytes()),
     ];
     for (name, bytes) in entries {
+        zip.start_file(name.as_str(), deflate)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
+        zip.write_all(bytes)
+            .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
+    }
+    for (name, bytes) in extra {
         zip.start_file(name.as_str(), deflate)
             .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
         zip.write_all(bytes)
@@ -240,7 +265,13 @@ fn read_entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Resul
 
 /// Read the archive back: entries present, XML and docs equal to the table's, the GUID in the
 /// XML equal to the binary's, every FMI function exported and nothing else.
-fn verify_fmu(path: &Path, fmu: &Fmu, v: &Version, tmp: &Path) -> Result {
+fn verify_fmu(
+    path: &Path,
+    fmu: &Fmu,
+    v: &Version,
+    tmp: &Path,
+    extra: &[resources::Entry],
+) -> Result {
     let id = (fmu.model_identifier)();
     let file =
         std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
@@ -259,6 +290,7 @@ fn verify_fmu(path: &Path, fmu: &Fmu, v: &Version, tmp: &Path) -> Result {
         "modelDescription.xml".to_string(),
         so_name.clone(),
     ];
+    expected.extend(extra.iter().map(|(n, _)| n.clone()));
     expected.sort();
     if names != expected {
         return Err(format!(
@@ -287,6 +319,11 @@ fn verify_fmu(path: &Path, fmu: &Fmu, v: &Version, tmp: &Path) -> Result {
             "{}: documentation/index.html differs",
             path.display()
         ));
+    }
+    for (name, bytes) in extra {
+        if &read_entry(&mut archive, name)? != bytes {
+            return Err(format!("{}: {name} differs", path.display()));
+        }
     }
     let so = read_entry(&mut archive, &so_name)?;
     let extracted = tmp.join(format!("{id}.so"));
@@ -337,6 +374,7 @@ fn package(root: &Path, fmu: &Fmu, v: &Version) -> Result<PathBuf> {
     let out_dir = target_dir(root).join("fmu").join(v.out_subdir);
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let fmu_path = out_dir.join(format!("{id}.fmu"));
+    let extra = (fmu.resources)(root)?;
     write_fmu(
         &fmu_path,
         v.linux_dir,
@@ -344,10 +382,11 @@ fn package(root: &Path, fmu: &Fmu, v: &Version) -> Result<PathBuf> {
         &(v.xml)(fmu),
         &(v.docs)(fmu),
         &so,
+        &extra,
     )?;
     let tmp = out_dir.join(format!(".{id}.check"));
     std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    let verified = verify_fmu(&fmu_path, fmu, v, &tmp);
+    let verified = verify_fmu(&fmu_path, fmu, v, &tmp, &extra);
     let _ = std::fs::remove_dir_all(&tmp);
     verified?;
     Ok(fmu_path)
@@ -402,13 +441,15 @@ fn run() -> Result {
         }
     }
     if check || update {
-        return system::SYSTEM.check();
+        return system::SYSTEMS.iter().try_for_each(|s| s.check());
     }
     // The system files embed or reference every FMU: write them when all are packaged (with
     // `--only`, the others from an earlier run).
     let out_dir = target_dir(&root).join("fmu");
-    let (osp, ssp) = system::package(&system::SYSTEM, &out_dir)?;
-    println!("system: {} and {}", osp.display(), ssp.display());
+    for sys in system::SYSTEMS {
+        let (osp, ssp) = system::package(sys, &out_dir)?;
+        println!("system: {} and {}", osp.display(), ssp.display());
+    }
     Ok(())
 }
 

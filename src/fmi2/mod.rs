@@ -31,6 +31,7 @@ pub static INFO: ModelInfo = ModelInfo {
     can_interpolate_inputs: true,
     max_output_derivative_order: 1,
     documentation_html: include_str!("documentation.html"),
+    model_exchange: true,
     continuous_states: &CONTINUOUS_STATES,
     provides_directional_derivative: true,
     linear: true,

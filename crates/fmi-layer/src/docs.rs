@@ -58,7 +58,11 @@ fn documentation<M: Model>(version: &str, token: &str) -> String {
     for (k, v) in [
         (
             "FMI version",
-            format!("{version}: Co-Simulation and Model Exchange in one archive"),
+            if info.model_exchange {
+                format!("{version}: Co-Simulation and Model Exchange in one archive")
+            } else {
+                format!("{version}: Co-Simulation")
+            },
         ),
         ("Model identifier", info.model_identifier.to_string()),
         (token, guid::<M>()),

@@ -231,6 +231,11 @@ pub struct ModelInfo {
     /// Extra HTML (equations, a sketch of the model) placed in `documentation/index.html`
     /// after the generated variable table.
     pub documentation_html: &'static str,
+    /// Whether the FMU offers Model Exchange. A model with a sampled (discrete-time) part, such as
+    /// a controller called every `dt`, needs time events the layer does not generate, so it
+    /// exports Co-Simulation only; the `<ModelExchange>` element is then absent and instantiating
+    /// for Model Exchange is refused with a message.
+    pub model_exchange: bool,
     /// Model Exchange: the continuous states, each a Real variable of the table with its
     /// derivative variable; empty for a model without states (it still exports Model Exchange).
     pub continuous_states: &'static [ContinuousState],

@@ -125,6 +125,11 @@ pub unsafe fn instantiate<M: Model>(
     }
     let iface = match fmu_type {
         sys::fmi2Type_fmi2CoSimulation => Interface::Fmi2Cs,
+        sys::fmi2Type_fmi2ModelExchange if !M::info().model_exchange => {
+            return fail(
+                "fmuType = fmi2ModelExchange: this FMU implements Co-Simulation only (it has a sampled part that needs time events)",
+            )
+        }
         sys::fmi2Type_fmi2ModelExchange => Interface::Fmi2Me,
         other => {
             return fail(&format!(

@@ -44,8 +44,8 @@ struct FmiModelDescription {
     variable_naming_convention: &'static str,
     #[serde(rename = "@numberOfEventIndicators")]
     number_of_event_indicators: u32,
-    #[serde(rename = "ModelExchange")]
-    model_exchange: ModelExchange,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<ModelExchange>,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
@@ -370,7 +370,7 @@ fn description<M: Model>() -> FmiModelDescription {
         generation_tool: "fmi-layer",
         variable_naming_convention: "structured",
         number_of_event_indicators: 0,
-        model_exchange: ModelExchange {
+        model_exchange: info.model_exchange.then_some(ModelExchange {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,
             completed_integrator_step_not_needed: true,
@@ -379,7 +379,7 @@ fn description<M: Model>() -> FmiModelDescription {
             can_get_and_set_fmu_state: true,
             can_serialize_fmu_state: true,
             provides_directional_derivative: info.provides_directional_derivative,
-        },
+        }),
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
             needs_execution_tool: false,

@@ -94,6 +94,11 @@ pub unsafe fn instantiate<M: Model>(
     if let Err(e) = unsafe { c_str(instance_name, "instanceName") } {
         return fail(&e.message);
     }
+    if iface.is_me() && !M::info().model_exchange {
+        return fail(
+            "this FMU implements Co-Simulation only (it has a sampled part that needs time events)",
+        );
+    }
     // SAFETY: NULL or NUL-terminated (contract).
     let theirs = match unsafe { c_str(token, "instantiationToken") } {
         Ok(t) => t,

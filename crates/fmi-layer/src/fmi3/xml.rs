@@ -45,8 +45,8 @@ struct FmiModelDescription {
     generation_tool: &'static str,
     #[serde(rename = "@variableNamingConvention")]
     variable_naming_convention: &'static str,
-    #[serde(rename = "ModelExchange")]
-    model_exchange: Interface,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<Interface>,
     #[serde(rename = "CoSimulation")]
     co_simulation: Interface,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
@@ -353,7 +353,7 @@ fn description<M: Model>() -> FmiModelDescription {
         version: info.version,
         generation_tool: "fmi-layer",
         variable_naming_convention: "structured",
-        model_exchange: common(false),
+        model_exchange: info.model_exchange.then(|| common(false)),
         co_simulation: common(true),
         unit_definitions: (!units.is_empty()).then_some(UnitDefinitions { units }),
         log_categories: LogCategories {

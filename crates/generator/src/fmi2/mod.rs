@@ -8,7 +8,7 @@
 
 pub mod table;
 
-use fmi_layer::table::{DefaultExperiment, ModelInfo, Variable};
+use fmi_layer::table::{ContinuousState, DefaultExperiment, ModelInfo, Variable};
 use fmi_layer::{Model, ModelError, ModelResult};
 
 use crate::torque::{Generator, GeneratorParameters, Mode, ValueError};
@@ -30,13 +30,18 @@ pub static INFO: ModelInfo = ModelInfo {
     can_interpolate_inputs: false,
     max_output_derivative_order: 0,
     documentation_html: include_str!("documentation.html"),
-    continuous_states: &[],
+    model_exchange: true,
+    continuous_states: &[ContinuousState {
+        state: Var::QLag as u32,
+        derivative: Var::DQLag as u32,
+        nominal: 1e4,
+    }],
     provides_directional_derivative: false,
     linear: false,
 };
 
 /// Version of the serialized state layout of [`GeneratorFmu`].
-pub const STATE_VERSION: u32 = 1;
+pub const STATE_VERSION: u32 = 2;
 
 /// The Generator FMU instance: parameters, present input and, from initialization on, the
 /// running [`Generator`].
@@ -44,6 +49,7 @@ pub const STATE_VERSION: u32 = 1;
 pub struct GeneratorFmu {
     params: GeneratorParameters,
     omega_gen: f64,
+    q2_demand: f64,
     sim: Option<Generator>,
     time: f64,
 }
@@ -74,7 +80,8 @@ impl GeneratorFmu {
     fn current(&self) -> ModelResult<Generator> {
         match self.sim {
             Some(g) => Ok(g),
-            None => Generator::new(self.params, self.omega_gen).map_err(value_error),
+            None => Generator::with_demand(self.params, self.omega_gen, self.q2_demand)
+                .map_err(value_error),
         }
     }
 
@@ -106,6 +113,7 @@ impl Model for GeneratorFmu {
         Self {
             params: GeneratorParameters::default(),
             omega_gen: crate::torque::OMEGA_RATED,
+            q2_demand: crate::torque::T_RATED,
             sim: None,
             time: 0.0,
         }
@@ -116,8 +124,11 @@ impl Model for GeneratorFmu {
         let p = &self.params;
         Ok(match var {
             Var::OmegaGen => self.omega_gen,
+            Var::Q2Demand => self.q2_demand,
             Var::Q2 => self.current()?.torque(self.omega_gen),
             Var::PEl => self.current()?.power(self.omega_gen),
+            Var::QLag => self.current()?.lag_state(),
+            Var::DQLag => self.current()?.lag_rate(self.omega_gen),
             Var::PRated => p.p_rated,
             Var::NRated => p.n_rated,
             Var::KOpt => p.k_opt,
@@ -140,6 +151,13 @@ impl Model for GeneratorFmu {
         }
         if var == Var::OmegaGen {
             self.omega_gen = value;
+            return Ok(());
+        }
+        if var == Var::Q2Demand {
+            self.q2_demand = value;
+            if let Some(g) = self.sim.as_mut() {
+                g.set_demand(value);
+            }
             return Ok(());
         }
         let (name, field) = self
@@ -175,7 +193,10 @@ impl Model for GeneratorFmu {
     }
 
     fn initialize(&mut self, start_time: f64) -> ModelResult<()> {
-        self.sim = Some(Generator::new(self.params, self.omega_gen).map_err(value_error)?);
+        self.sim = Some(
+            Generator::with_demand(self.params, self.omega_gen, self.q2_demand)
+                .map_err(value_error)?,
+        );
         self.time = start_time;
         Ok(())
     }
@@ -187,6 +208,30 @@ impl Model for GeneratorFmu {
             .ok_or_else(|| ModelError::error("the model is not initialized"))?;
         sim.step(self.omega_gen, h);
         self.time = t + h;
+        Ok(())
+    }
+
+    fn get_continuous_states(&self, x: &mut [f64]) -> ModelResult<()> {
+        x[0] = self.current()?.lag_state();
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult<()> {
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or_else(|| ModelError::error("the model is not initialized"))?;
+        sim.set_lag_state(x[0]);
+        Ok(())
+    }
+
+    fn get_derivatives(&self, dx: &mut [f64]) -> ModelResult<()> {
+        dx[0] = self.current()?.lag_rate(self.omega_gen);
+        Ok(())
+    }
+
+    fn set_time(&mut self, t: f64) -> ModelResult<()> {
+        self.time = t;
         Ok(())
     }
 
@@ -207,6 +252,7 @@ impl Model for GeneratorFmu {
             w.f64(x);
         }
         w.f64(self.omega_gen);
+        w.f64(self.q2_demand);
         w.f64(self.time);
         match &self.sim {
             None => w.bool(false),
@@ -241,6 +287,7 @@ fn decode(bytes: &[u8]) -> Result<GeneratorFmu, String> {
         efficiency: r.f64("efficiency")?,
     };
     let omega_gen = r.f64("omega_gen")?;
+    let q2_demand = r.f64("Q2_demand")?;
     let time = r.f64("time")?;
     let sim = if r.bool("initialized")? {
         Some(r.f64("Q2 lag state")?)
@@ -250,12 +297,13 @@ fn decode(bytes: &[u8]) -> Result<GeneratorFmu, String> {
     r.finish()?;
     params.validate().map_err(|e| e.to_string())?;
     let sim = match sim {
-        Some(q) => Some(Generator::with_state(params, q).map_err(|e| e.to_string())?),
+        Some(q) => Some(Generator::with_state(params, q, q2_demand).map_err(|e| e.to_string())?),
         None => None,
     };
     Ok(GeneratorFmu {
         params,
         omega_gen,
+        q2_demand,
         sim,
         time,
     })

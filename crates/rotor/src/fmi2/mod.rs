@@ -34,6 +34,7 @@ pub static INFO: ModelInfo = ModelInfo {
     can_interpolate_inputs: false,
     max_output_derivative_order: 0,
     documentation_html: include_str!("documentation.html"),
+    model_exchange: true,
     continuous_states: &[],
     provides_directional_derivative: false,
     linear: false,
