@@ -4,7 +4,6 @@
 //! fmi2OK, rejected calls change nothing, clean logger use).
 
 #[path = "../fuzz/common/harness.rs"]
-#[allow(dead_code)]
 mod harness;
 
 use std::path::Path;
