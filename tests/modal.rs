@@ -317,3 +317,40 @@ fn the_basis_check_accepts_the_defaults_and_its_absence_falls_back() {
         .unwrap();
     assert_eq!(expm.exact_method(), ExactMethod::MatrixExponential);
 }
+
+#[test]
+fn coefficients_of_the_whole_basis_are_those_of_each_mode_bit_for_bit() {
+    // The basis stores every mode's coefficients side by side (structure of arrays, the layout
+    // the step reads); read back, each must be the bits `ModeStep::new` gives for that mode
+    // alone, so the 50-digit comparison above covers what the step uses.
+    for model in [ModelKind::Full, ModelKind::TwoMass] {
+        for beta in [0.0, 2e-5] {
+            let p = Parameters {
+                model,
+                beta,
+                ..Parameters::default()
+            };
+            let sim = Drivetrain::new(p).unwrap();
+            let basis = sim.modal_basis().unwrap();
+            for h in [1e-6, 3.3e-5, 1e-3, 0.0173, 0.1, 2.0] {
+                let all = basis.discretise(h);
+                for i in 0..basis.dof() {
+                    let one = ModeStep::new(basis.omega()[i], basis.sigma()[i], h);
+                    let m = all.mode(i);
+                    let bits = |s: &ModeStep| {
+                        [s.phi.to_vec(), s.hold0.to_vec(), s.hold1.to_vec()]
+                            .concat()
+                            .iter()
+                            .map(|v| v.to_bits())
+                            .collect::<Vec<_>>()
+                    };
+                    assert_eq!(
+                        bits(&m),
+                        bits(&one),
+                        "{model:?}, β = {beta}, h = {h}, mode {i}"
+                    );
+                }
+            }
+        }
+    }
+}
