@@ -170,8 +170,22 @@ pub fn interface_hash<M: Model>() -> u128 {
 }
 
 /// The GUID of `M`, formatted `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` (lower-case hex).
+/// Hashed once per model type and process (every instantiation compares it), then looked up.
 pub fn guid<M: Model>() -> String {
-    format_guid(interface_hash::<M>())
+    use std::any::TypeId;
+    use std::sync::{Mutex, OnceLock};
+    // A short list, not a HashMap: the FMU binary holds one model type, and std's HashMap seeds
+    // itself from the operating system's random source.
+    static KNOWN: OnceLock<Mutex<Vec<(TypeId, String)>>> = OnceLock::new();
+    let id = TypeId::of::<M>();
+    let known = KNOWN.get_or_init(|| Mutex::new(Vec::new()));
+    let mut list = known.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some((_, g)) = list.iter().find(|(t, _)| *t == id) {
+        return g.clone();
+    }
+    let g = format_guid(interface_hash::<M>());
+    list.push((id, g.clone()));
+    g
 }
 
 /// Format 128 bits as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
