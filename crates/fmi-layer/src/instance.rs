@@ -526,21 +526,27 @@ impl Func {
             }
             Func::EnterConfigurationMode => INSTANTIATED | EVENT | STEP_COMPLETE,
             Func::NewDiscreteStates | Func::EvaluateDiscreteStates => EVENT,
+            // Scheduled Execution functions: reachable in every state so that their error
+            // message names the function and says it is not supported.
+            Func::Unsupported => ALIVE,
             _ => 0,
         };
         let specific = if me {
             match self {
                 Func::Terminate | Func::EnterEventMode => EVENT | CONT,
-                Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => {
-                    INSTANTIATED | INIT | EVENT | CONT
-                }
+                // FMI 3.0 section 3.2: in Continuous-Time Mode only Float inputs may be set
+                // (continuous-time variables); other types change only at events.
+                Func::SetReal => INSTANTIATED | INIT | EVENT | CONT,
+                Func::SetInteger | Func::SetBoolean | Func::SetString => INSTANTIATED | INIT | EVENT,
                 Func::EnterContinuousTimeMode => EVENT,
                 Func::CompletedIntegratorStep | Func::SetContinuousStates => CONT,
                 Func::SetTime => EVENT | CONT,
                 Func::GetDerivatives | Func::GetContinuousStates | Func::GetEventIndicators => {
                     INIT | EVENT | CONT | TERMINATED
                 }
-                Func::GetNominalsOfContinuousStates => INSTANTIATED | EVENT | CONT | TERMINATED,
+                // FMI 3.0 (unlike FMI 2.0): Initialization, Event and Continuous-Time Mode and
+                // Terminated, as for the states themselves.
+                Func::GetNominalsOfContinuousStates => INIT | EVENT | CONT | TERMINATED,
                 _ => 0,
             }
         } else {
@@ -1346,6 +1352,13 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2EnterEventMode` / `fmi3EnterEventMode`.
     pub fn enter_event_mode(&mut self) -> FmiResult {
+        // FMI 3.0 section 4.2: a Co-Simulation instance enters Event Mode only when the
+        // importer instantiated it with eventModeUsed = true.
+        if self.iface == Interface::Fmi3Cs && !self.event_mode_used {
+            return Err(FmiError::error(
+                "the instance was created with eventModeUsed = false, so it has no Event Mode",
+            ));
+        }
         self.layer.state = FmiState::EventMode;
         Ok(())
     }
