@@ -51,7 +51,10 @@ fn unpack(archive: &Path) -> (PathBuf, String) {
         "{} is missing: run `cargo run --release -p fmu-build`",
         archive.display()
     );
-    let dir = tempfile::Builder::new().prefix("gearbox-bench").tempdir().unwrap();
+    let dir = tempfile::Builder::new()
+        .prefix("gearbox-bench")
+        .tempdir()
+        .unwrap();
     zip::ZipArchive::new(std::fs::File::open(archive).unwrap())
         .and_then(|mut z| z.extract(dir.path()))
         .expect("unpack the archive");
@@ -63,7 +66,10 @@ fn unpack(archive: &Path) -> (PathBuf, String) {
 
 fn attr(xml: &str, name: &str) -> String {
     let key = format!(" {name}=\"");
-    let at = xml.find(&key).unwrap_or_else(|| panic!("{name} in the XML")) + key.len();
+    let at = xml
+        .find(&key)
+        .unwrap_or_else(|| panic!("{name} in the XML"))
+        + key.len();
     xml[at..at + xml[at..].find('"').unwrap()].to_string()
 }
 
@@ -94,11 +100,22 @@ impl Fmu2 {
             let callbacks = Box::<fmi::fmi2::CallbackFunctions>::default();
             let name = CString::new("bench").unwrap();
             let guid = CString::new(guid).unwrap();
-            let c = inst(name.as_ptr(), if me { 0 } else { 1 }, guid.as_ptr(), c"file:///tmp".as_ptr(), &*callbacks, 0, 0);
+            let c = inst(
+                name.as_ptr(),
+                if me { 0 } else { 1 },
+                guid.as_ptr(),
+                c"file:///tmp".as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            );
             assert!(!c.is_null(), "fmi2Instantiate returned NULL");
             assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!(enter(c), 0);
-            assert_eq!(set_real(c, [vr3::Q1, vr3::Q2].as_ptr(), 2, RATED.as_ptr()), 0);
+            assert_eq!(
+                set_real(c, [vr3::Q1, vr3::Q2].as_ptr(), 2, RATED.as_ptr()),
+                0
+            );
             assert_eq!(exit(c), 0);
             if me {
                 let ctm: Component2 = std::mem::transmute(sym(b"fmi2EnterContinuousTimeMode"));
@@ -106,11 +123,13 @@ impl Fmu2 {
             }
             Fmu2 {
                 c,
-                do_step: std::mem::transmute(sym(b"fmi2DoStep")),
-                get_real: std::mem::transmute(sym(b"fmi2GetReal")),
-                set_states: std::mem::transmute(sym(b"fmi2SetContinuousStates")),
-                derivs: std::mem::transmute(sym(b"fmi2GetDerivatives")),
-                free: std::mem::transmute(sym(b"fmi2FreeInstance")),
+                do_step: std::mem::transmute::<*mut c_void, DoStep2>(sym(b"fmi2DoStep")),
+                get_real: std::mem::transmute::<*mut c_void, GetReal2>(sym(b"fmi2GetReal")),
+                set_states: std::mem::transmute::<*mut c_void, States2>(sym(
+                    b"fmi2SetContinuousStates",
+                )),
+                derivs: std::mem::transmute::<*mut c_void, Derivs2>(sym(b"fmi2GetDerivatives")),
+                free: std::mem::transmute::<*mut c_void, Free2>(sym(b"fmi2FreeInstance")),
                 _callbacks: callbacks,
             }
         }
@@ -152,7 +171,14 @@ fn main() {
     let token = CString::new(attr(&xml3, "instantiationToken")).unwrap();
     let guid = attr(&xml2, "guid");
     // SAFETY: the FMU's own binaries.
-    let api3 = unsafe { Api3::load(dir3.join("binaries/x86_64-linux/Gearbox.so").to_str().unwrap()) }.unwrap();
+    let api3 = unsafe {
+        Api3::load(
+            dir3.join("binaries/x86_64-linux/Gearbox.so")
+                .to_str()
+                .unwrap(),
+        )
+    }
+    .unwrap();
     let lib2: &'static libloading::Library = Box::leak(Box::new(
         // SAFETY: as above.
         unsafe { libloading::Library::new(dir2.join("binaries/linux64/Gearbox.so")) }.unwrap(),
@@ -165,7 +191,10 @@ fn main() {
     println!("FMI 3.0 against FMI 2.0 through the C ABI of the archives' binaries ({n} calls x {rounds} rounds, best round, interleaved)");
 
     // --- Co-Simulation: step + 7 outputs ---
-    for (label, h) in [("CS full model, exact, h = 1 ms", 1e-3), ("CS full model, exact, h = 10 ms", 1e-2)] {
+    for (label, h) in [
+        ("CS full model, exact, h = 1 ms", 1e-3),
+        ("CS full model, exact, h = 10 ms", 1e-2),
+    ] {
         let f3 = Fmu3::new(api3, &token, Kind3::Cs, false).unwrap();
         f3.init(RATED);
         let f2 = Fmu2::new(lib2, &guid, false);
@@ -237,7 +266,11 @@ fn main() {
     };
     let best = race(n, rounds, &mut [&mut m3, &mut m2]);
     assert!(dx3.iter().all(|v| v.is_finite()));
-    assert_eq!(dx3.map(f64::to_bits), dx2.map(f64::to_bits), "FMI 3 and FMI 2 derivatives differ");
+    assert_eq!(
+        dx3.map(f64::to_bits),
+        dx2.map(f64::to_bits),
+        "FMI 3 and FMI 2 derivatives differ"
+    );
     println!(
         "{:<36} fmi3SetContinuousStates+GetContinuousStateDerivatives {:>7.1} ns   fmi2SetContinuousStates+GetDerivatives {:>7.1} ns   ratio {:.3}",
         "ME full model, 16 states",

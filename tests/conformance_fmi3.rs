@@ -42,7 +42,10 @@ fn loaded() -> &'static Loaded {
              (scripts/test.sh does this before `cargo test`)",
             p.display()
         );
-        let dir = tempfile::Builder::new().prefix("gearbox-fmi3").tempdir().unwrap();
+        let dir = tempfile::Builder::new()
+            .prefix("gearbox-fmi3")
+            .tempdir()
+            .unwrap();
         zip::ZipArchive::new(std::fs::File::open(&p).unwrap())
             .and_then(|mut z| z.extract(dir.path()))
             .expect("unpack the FMI 3.0 archive");
@@ -169,7 +172,14 @@ enum F {
 /// One row: the function; ME states the standard allows, ME states accepted beyond it; CS
 /// states the standard allows, CS states accepted beyond it; status of a benign call where
 /// accepted.
-type Row = (F, &'static [St], &'static [St], &'static [St], &'static [St], u32);
+type Row = (
+    F,
+    &'static [St],
+    &'static [St],
+    &'static [St],
+    &'static [St],
+    u32,
+);
 
 /// THE CONTRACT.
 ///
@@ -253,7 +263,9 @@ fn call(f: &Fmu3, func: F, t: f64) -> u32 {
                 let cats = [c"logStatusError".as_ptr()];
                 (a.set_debug_logging)(c, true, 1, cats.as_ptr())
             }
-            F::EnterInitializationMode => (a.enter_initialization_mode)(c, true, 1e-6, 0.0, true, 10.0),
+            F::EnterInitializationMode => {
+                (a.enter_initialization_mode)(c, true, 1e-6, 0.0, true, 10.0)
+            }
             F::ExitInitializationMode => (a.exit_initialization_mode)(c),
             F::EnterEventMode => (a.enter_event_mode)(c),
             F::Terminate => (a.terminate)(c),
@@ -283,7 +295,15 @@ fn call(f: &Fmu3, func: F, t: f64) -> u32 {
             F::GetVariableDependencies => {
                 let (mut ed, mut ind, mut ei) = ([0usize; 7], [0u32; 7], [0usize; 7]);
                 let mut k = [0; 7];
-                (a.get_variable_dependencies)(c, 13, ed.as_mut_ptr(), ind.as_mut_ptr(), ei.as_mut_ptr(), k.as_mut_ptr(), 7)
+                (a.get_variable_dependencies)(
+                    c,
+                    13,
+                    ed.as_mut_ptr(),
+                    ind.as_mut_ptr(),
+                    ei.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    7,
+                )
             }
             F::GetFMUState => {
                 let mut s = std::ptr::null_mut();
@@ -326,7 +346,17 @@ fn call(f: &Fmu3, func: F, t: f64) -> u32 {
                 } else {
                     a.get_directional_derivative
                 };
-                g(c, u.as_ptr(), 1, k.as_ptr(), 1, [1.0].as_ptr(), 1, out.as_mut_ptr(), 1)
+                g(
+                    c,
+                    u.as_ptr(),
+                    1,
+                    k.as_ptr(),
+                    1,
+                    [1.0].as_ptr(),
+                    1,
+                    out.as_mut_ptr(),
+                    1,
+                )
             }
             F::EnterConfigurationMode => (a.enter_configuration_mode)(c),
             F::ExitConfigurationMode => (a.exit_configuration_mode)(c),
@@ -346,16 +376,23 @@ fn call(f: &Fmu3, func: F, t: f64) -> u32 {
                 let (mut e, mut term) = (true, true);
                 let st = (a.completed_integrator_step)(c, true, &mut e, &mut term);
                 if st == OK {
-                    assert!(!e && !term, "fmi3CompletedIntegratorStep asks for an event or termination");
+                    assert!(
+                        !e && !term,
+                        "fmi3CompletedIntegratorStep asks for an event or termination"
+                    );
                 }
                 st
             }
             F::SetTime => (a.set_time)(c, t),
             F::SetContinuousStates => (a.set_continuous_states)(c, vec![0.0; nx].as_ptr(), nx),
-            F::GetContinuousStateDerivatives => (a.get_continuous_state_derivatives)(c, vec![0.0; nx].as_mut_ptr(), nx),
+            F::GetContinuousStateDerivatives => {
+                (a.get_continuous_state_derivatives)(c, vec![0.0; nx].as_mut_ptr(), nx)
+            }
             F::GetEventIndicators => (a.get_event_indicators)(c, std::ptr::null_mut(), 0),
             F::GetContinuousStates => (a.get_continuous_states)(c, vec![0.0; nx].as_mut_ptr(), nx),
-            F::GetNominalsOfContinuousStates => (a.get_nominals_of_continuous_states)(c, vec![0.0; nx].as_mut_ptr(), nx),
+            F::GetNominalsOfContinuousStates => {
+                (a.get_nominals_of_continuous_states)(c, vec![0.0; nx].as_mut_ptr(), nx)
+            }
             F::GetNumberOfEventIndicators => {
                 let mut n = 99;
                 let st = (a.get_number_of_event_indicators)(c, &mut n);
@@ -398,39 +435,70 @@ fn with_state(f: &Fmu3, body: impl FnOnce(fmi3h::sys3::fmi3FMUState) -> u32) -> 
 /// status, why). Listed, not hidden: the matrix fails when one of these changes, so a fix
 /// must remove its entry.
 const DEVIATIONS: &[(bool, F, St, u32, &str)] = &[
-    (true, F::GetContinuousStateDerivatives, Init, ERROR, "the model is built at fmi3ExitInitializationMode; before it there is no state"),
+    (
+        true,
+        F::GetContinuousStateDerivatives,
+        Init,
+        ERROR,
+        "the model is built at fmi3ExitInitializationMode; before it there is no state",
+    ),
     (true, F::GetContinuousStates, Init, ERROR, "as above"),
 ];
 
 fn run_matrix(me: bool) {
     let mut failures = Vec::new();
     for &(func, me_std, me_ext, cs_std, cs_ext, benign) in CONTRACT {
-        let (std, ext) = if me { (me_std, me_ext) } else { (cs_std, cs_ext) };
+        let (std, ext) = if me {
+            (me_std, me_ext)
+        } else {
+            (cs_std, cs_ext)
+        };
         for &state in ALL {
             let f = in_state(me, state);
-            let t = if !me && matches!(state, Run | Term) { 1e-3 } else { 0.0 };
+            let t = if !me && matches!(state, Run | Term) {
+                1e-3
+            } else {
+                0.0
+            };
             let before = f.blob().expect("serialize the state before the call");
             f.rec.take();
             let allowed = std.contains(&state) || ext.contains(&state);
             let s = call(&f, func, t);
             let msgs = f.rec.take();
-            let what = format!("{} {} in {state:?}", if me { "ME" } else { "CS" }, c_name(func));
-            let deviation = DEVIATIONS.iter().find(|d| d.0 == me && d.1 == func && d.2 == state);
+            let what = format!(
+                "{} {} in {state:?}",
+                if me { "ME" } else { "CS" },
+                c_name(func)
+            );
+            let deviation = DEVIATIONS
+                .iter()
+                .find(|d| d.0 == me && d.1 == func && d.2 == state);
             if let Some(&(_, _, _, status, why)) = deviation {
                 eprintln!("{what}: known deviation ({why})");
                 if s != status {
-                    failures.push(format!("{what}: status {s}, the listed deviation says {status}: update DEVIATIONS"));
+                    failures.push(format!(
+                        "{what}: status {s}, the listed deviation says {status}: update DEVIATIONS"
+                    ));
                 }
             } else if allowed {
                 if s != benign {
-                    failures.push(format!("{what}: status {s}, expected {benign} (allowed); log {msgs:?}"));
+                    failures.push(format!(
+                        "{what}: status {s}, expected {benign} (allowed); log {msgs:?}"
+                    ));
                 }
             } else {
                 if s != ERROR {
-                    failures.push(format!("{what}: status {s}, expected fmi3Error (not allowed)"));
+                    failures.push(format!(
+                        "{what}: status {s}, expected fmi3Error (not allowed)"
+                    ));
                 }
-                if !msgs.iter().any(|m| m.status == ERROR && m.text.contains(&c_name(func))) {
-                    failures.push(format!("{what}: no error message naming the function: {msgs:?}"));
+                if !msgs
+                    .iter()
+                    .any(|m| m.status == ERROR && m.text.contains(&c_name(func)))
+                {
+                    failures.push(format!(
+                        "{what}: no error message naming the function: {msgs:?}"
+                    ));
                 }
                 if f.blob().as_ref() != Some(&before) {
                     failures.push(format!("{what}: the rejected call changed the FMU state"));
@@ -439,7 +507,12 @@ fn run_matrix(me: bool) {
             f.assert_clean();
         }
     }
-    assert!(failures.is_empty(), "{} deviations:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} deviations:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 #[test]
@@ -470,7 +543,10 @@ fn do_step_reports_no_event_no_termination_no_early_return() {
     for h in [1e-3, 2.5e-3, 1e-2, 1e-4] {
         let (s, flags, last) = f.step(t, h);
         assert_eq!(s, OK);
-        assert_eq!(flags, [false; 3], "eventHandlingNeeded, terminateSimulation, earlyReturn");
+        assert_eq!(
+            flags, [false; 3],
+            "eventHandlingNeeded, terminateSimulation, earlyReturn"
+        );
         // lastSuccessfulTime is the end of the step (no early return)
         assert_eq!(last, t + h);
         t = last;
@@ -484,8 +560,14 @@ fn number_of_continuous_states_is_16_for_both_models() {
         assert_eq!(f.set_i32(&[vr3::MODEL], &[model]), OK);
         let mut n = 0;
         // SAFETY: out-pointer to a local.
-        assert_eq!(unsafe { (f.api.get_number_of_continuous_states)(f.c, &mut n) }, OK);
-        assert_eq!(n, 16, "model = {model}: the state vector is fixed, sized for the full chain");
+        assert_eq!(
+            unsafe { (f.api.get_number_of_continuous_states)(f.c, &mut n) },
+            OK
+        );
+        assert_eq!(
+            n, 16,
+            "model = {model}: the state vector is fixed, sized for the full chain"
+        );
         f.init(RATED);
         assert_eq!(f.get_x().unwrap().len(), 16);
     }
@@ -527,12 +609,23 @@ fn variable_dependencies_match_the_model_structure() {
         let mut n = 0;
         // SAFETY: buffers sized n.
         unsafe {
-            assert_eq!((f.api.get_number_of_variable_dependencies)(f.c, vr, &mut n), OK);
+            assert_eq!(
+                (f.api.get_number_of_variable_dependencies)(f.c, vr, &mut n),
+                OK
+            );
             assert_eq!(n, deps.len(), "number of dependencies of {vr}");
             let (mut ed, mut ind, mut ei) = (vec![9usize; n], vec![0u32; n], vec![9usize; n]);
             let mut k = vec![99; n];
             assert_eq!(
-                (f.api.get_variable_dependencies)(f.c, vr, ed.as_mut_ptr(), ind.as_mut_ptr(), ei.as_mut_ptr(), k.as_mut_ptr(), n),
+                (f.api.get_variable_dependencies)(
+                    f.c,
+                    vr,
+                    ed.as_mut_ptr(),
+                    ind.as_mut_ptr(),
+                    ei.as_mut_ptr(),
+                    k.as_mut_ptr(),
+                    n
+                ),
                 OK
             );
             for i in 0..n {
@@ -552,17 +645,32 @@ fn variable_dependencies_match_the_model_structure() {
             f.rec.take();
             if n > 0 {
                 assert_eq!(
-                    (f.api.get_variable_dependencies)(f.c, vr, ed.as_mut_ptr(), ind.as_mut_ptr(), ei.as_mut_ptr(), k.as_mut_ptr(), n - 1),
+                    (f.api.get_variable_dependencies)(
+                        f.c,
+                        vr,
+                        ed.as_mut_ptr(),
+                        ind.as_mut_ptr(),
+                        ei.as_mut_ptr(),
+                        k.as_mut_ptr(),
+                        n - 1
+                    ),
                     ERROR
                 );
-                assert!(f.rec.take().iter().any(|m| m.text.contains("fmi3GetVariableDependencies")));
+                assert!(f
+                    .rec
+                    .take()
+                    .iter()
+                    .any(|m| m.text.contains("fmi3GetVariableDependencies")));
             }
         }
     }
     // a parameter has no declared dependencies: an error naming it
     let mut n = 0;
     // SAFETY: out-pointer to a local.
-    assert_eq!(unsafe { (f.api.get_number_of_variable_dependencies)(f.c, vr3::J_ROTOR, &mut n) }, ERROR);
+    assert_eq!(
+        unsafe { (f.api.get_number_of_variable_dependencies)(f.c, vr3::J_ROTOR, &mut n) },
+        ERROR
+    );
 }
 
 #[test]
@@ -586,7 +694,12 @@ fn fmu_state_round_trip_replays_bit_for_bit() {
                 } else {
                     assert_eq!(f.step(1e-3 * f64::from(k + 1), 1e-3).0, OK);
                 }
-                out.extend(f.get_f64(&vr3::OUTPUTS).unwrap().iter().map(|v| v.to_bits()));
+                out.extend(
+                    f.get_f64(&vr3::OUTPUTS)
+                        .unwrap()
+                        .iter()
+                        .map(|v| v.to_bits()),
+                );
             }
             out
         };
@@ -596,8 +709,16 @@ fn fmu_state_round_trip_replays_bit_for_bit() {
         let s = g.deserialize(&blob).expect("deserialize");
         assert_eq!(g.set_state(s), OK);
         assert_eq!(g.free_state(s), OK);
-        assert_eq!(g.blob().unwrap(), blob, "the restored instance serializes to the same bytes");
-        assert_eq!(run(&g), first, "replay after a serialize/deserialize round trip");
+        assert_eq!(
+            g.blob().unwrap(),
+            blob,
+            "the restored instance serializes to the same bytes"
+        );
+        assert_eq!(
+            run(&g),
+            first,
+            "replay after a serialize/deserialize round trip"
+        );
         // a CS state is refused by an ME instance and the reverse, with no change
         let other = new(if me { Kind3::Cs } else { Kind3::Me });
         let before = other.blob();
@@ -650,13 +771,27 @@ fn directional_derivative_equals_central_differences_of_the_derivatives() {
             };
             let (plus, minus) = (eval(1.0), eval(-1.0));
             let h = if j < 16 { hx } else { hu };
-            let fd: Vec<f64> = plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * h)).collect();
+            let fd: Vec<f64> = plus
+                .iter()
+                .zip(&minus)
+                .map(|(p, m)| (p - m) / (2.0 * h))
+                .collect();
             // back at x0, u0 for the exact derivative
             derivatives_at(&f, &x0, RATED);
             let mut dd = vec![0.0; 16];
             // SAFETY: buffers valid for their lengths.
             let s = unsafe {
-                (f.api.get_directional_derivative)(f.c, unknowns.as_ptr(), 16, [kn].as_ptr(), 1, [1.0].as_ptr(), 1, dd.as_mut_ptr(), 16)
+                (f.api.get_directional_derivative)(
+                    f.c,
+                    unknowns.as_ptr(),
+                    16,
+                    [kn].as_ptr(),
+                    1,
+                    [1.0].as_ptr(),
+                    1,
+                    dd.as_mut_ptr(),
+                    16,
+                )
             };
             assert_eq!(s, OK);
             for i in 0..16 {
@@ -680,7 +815,10 @@ fn directional_derivative_equals_central_differences_of_the_derivatives() {
 fn adjoint_equals_the_transpose_product() {
     let f = in_state(true, Run);
     let unknowns: Vec<u32> = (0..16).map(|k| vr3::DX1 + k).chain(vr3::OUTPUTS).collect();
-    let knowns: Vec<u32> = (0..16).map(|k| vr3::X1 + k).chain([vr3::Q1, vr3::Q2]).collect();
+    let knowns: Vec<u32> = (0..16)
+        .map(|k| vr3::X1 + k)
+        .chain([vr3::Q1, vr3::Q2])
+        .collect();
     let (nu, nk) = (unknowns.len(), knowns.len());
     // the Jacobian column by column from unit seeds of the directional derivative
     let mut jac = vec![vec![0.0; nk]; nu];
@@ -688,7 +826,17 @@ fn adjoint_equals_the_transpose_product() {
         let mut col = vec![0.0; nu];
         // SAFETY: buffers valid for their lengths.
         let s = unsafe {
-            (f.api.get_directional_derivative)(f.c, unknowns.as_ptr(), nu, [k].as_ptr(), 1, [1.0].as_ptr(), 1, col.as_mut_ptr(), nu)
+            (f.api.get_directional_derivative)(
+                f.c,
+                unknowns.as_ptr(),
+                nu,
+                [k].as_ptr(),
+                1,
+                [1.0].as_ptr(),
+                1,
+                col.as_mut_ptr(),
+                nu,
+            )
         };
         assert_eq!(s, OK);
         for i in 0..nu {
@@ -700,12 +848,25 @@ fn adjoint_equals_the_transpose_product() {
     let mut adj = vec![0.0; nk];
     // SAFETY: buffers valid for their lengths.
     let s = unsafe {
-        (f.api.get_adjoint_derivative)(f.c, unknowns.as_ptr(), nu, knowns.as_ptr(), nk, v.as_ptr(), nu, adj.as_mut_ptr(), nk)
+        (f.api.get_adjoint_derivative)(
+            f.c,
+            unknowns.as_ptr(),
+            nu,
+            knowns.as_ptr(),
+            nk,
+            v.as_ptr(),
+            nu,
+            adj.as_mut_ptr(),
+            nk,
+        )
     };
     assert_eq!(s, OK);
     for j in 0..nk {
         let expected: f64 = (0..nu).map(|i| v[i] * jac[i][j]).sum();
-        let scale: f64 = (0..nu).map(|i| (v[i] * jac[i][j]).abs()).sum::<f64>().max(1e-300);
+        let scale: f64 = (0..nu)
+            .map(|i| (v[i] * jac[i][j]).abs())
+            .sum::<f64>()
+            .max(1e-300);
         assert!(
             (adj[j] - expected).abs() <= 1e-12 * scale,
             "adjoint for known {}: {:e}, transpose product {:e}",
@@ -719,12 +880,25 @@ fn adjoint_equals_the_transpose_product() {
     let mut dd = vec![0.0; nu];
     // SAFETY: buffers valid for their lengths.
     let s = unsafe {
-        (f.api.get_directional_derivative)(f.c, unknowns.as_ptr(), nu, knowns.as_ptr(), nk, seed.as_ptr(), nk, dd.as_mut_ptr(), nu)
+        (f.api.get_directional_derivative)(
+            f.c,
+            unknowns.as_ptr(),
+            nu,
+            knowns.as_ptr(),
+            nk,
+            seed.as_ptr(),
+            nk,
+            dd.as_mut_ptr(),
+            nu,
+        )
     };
     assert_eq!(s, OK);
     for i in 0..nu {
         let expected: f64 = (0..nk).map(|j| jac[i][j] * seed[j]).sum();
-        let scale: f64 = (0..nk).map(|j| (jac[i][j] * seed[j]).abs()).sum::<f64>().max(1e-300);
+        let scale: f64 = (0..nk)
+            .map(|j| (jac[i][j] * seed[j]).abs())
+            .sum::<f64>()
+            .max(1e-300);
         assert!((dd[i] - expected).abs() <= 1e-12 * scale, "J s row {i}");
     }
 }
@@ -734,31 +908,65 @@ fn wrong_instantiation_token_gives_null_and_a_message() {
     let l = loaded();
     for kind in [Kind3::Cs, Kind3::Me] {
         let bad = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
-        let e = Fmu3::new(l.api, &bad, kind, false).err().expect("NULL for a wrong token");
+        let e = Fmu3::new(l.api, &bad, kind, false)
+            .err()
+            .expect("NULL for a wrong token");
         assert!(e.contains("instantiationToken"), "message: {e}");
     }
     // NULL token and NULL name
     let rec = fmi3h::Recorder3::new();
     // SAFETY: NULL strings are what is being tested; the recorder outlives the call.
     let c = unsafe {
-        (l.api.instantiate_me)(std::ptr::null(), l.token.as_ptr(), std::ptr::null(), false, false, rec.env(), Some(fmi3h::record3))
+        (l.api.instantiate_me)(
+            std::ptr::null(),
+            l.token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            rec.env(),
+            Some(fmi3h::record3),
+        )
     };
     assert!(c.is_null());
     // SAFETY: as above.
     let c = unsafe {
-        (l.api.instantiate_me)(c"x".as_ptr(), std::ptr::null(), std::ptr::null(), false, false, rec.env(), Some(fmi3h::record3))
+        (l.api.instantiate_me)(
+            c"x".as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            false,
+            false,
+            rec.env(),
+            Some(fmi3h::record3),
+        )
     };
     assert!(c.is_null());
     let msgs = rec.take();
     assert_eq!(msgs.len(), 2, "{msgs:?}");
-    assert!(msgs.iter().all(|m| m.status == ERROR && m.text.contains("fmi3InstantiateModelExchange")));
+    assert!(msgs
+        .iter()
+        .all(|m| m.status == ERROR && m.text.contains("fmi3InstantiateModelExchange")));
     // Scheduled Execution is not implemented: NULL with a message
     // SAFETY: valid strings; no callbacks beyond the logger are called.
     let c = unsafe {
-        (l.api.instantiate_se)(c"x".as_ptr(), l.token.as_ptr(), std::ptr::null(), false, false, rec.env(), Some(fmi3h::record3), None, None, None)
+        (l.api.instantiate_se)(
+            c"x".as_ptr(),
+            l.token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            rec.env(),
+            Some(fmi3h::record3),
+            None,
+            None,
+            None,
+        )
     };
     assert!(c.is_null());
-    assert!(rec.take().iter().any(|m| m.text.contains("Scheduled Execution")));
+    assert!(rec
+        .take()
+        .iter()
+        .any(|m| m.text.contains("Scheduled Execution")));
     // fmi3FreeInstance(NULL) is a no-op
     // SAFETY: NULL is allowed.
     unsafe { (l.api.free_instance)(std::ptr::null_mut()) };
@@ -773,7 +981,8 @@ fn null_pointers_nan_values_and_unknown_value_references_are_refused_without_cha
         assert_eq!(s, ERROR, "{what}");
         let msgs = f.rec.take();
         assert!(
-            msgs.iter().any(|m| m.status == ERROR && m.text.contains(what)),
+            msgs.iter()
+                .any(|m| m.status == ERROR && m.text.contains(what)),
             "{what}: {msgs:?}"
         );
         assert_eq!(f.blob().unwrap(), before, "{what} changed the instance");
@@ -782,42 +991,129 @@ fn null_pointers_nan_values_and_unknown_value_references_are_refused_without_cha
     // them before any access.
     unsafe {
         let mut v = [0.0];
-        check("fmi3GetFloat64", (a.get_float64)(c, std::ptr::null(), 1, v.as_mut_ptr(), 1));
-        check("fmi3GetFloat64", (a.get_float64)(c, [13u32].as_ptr(), 1, std::ptr::null_mut(), 1));
-        check("fmi3SetFloat64", (a.set_float64)(c, [1u32].as_ptr(), 1, std::ptr::null(), 1));
-        check("fmi3SetFloat64", (a.set_float64)(c, [1u32].as_ptr(), 1, [f64::NAN].as_ptr(), 1));
-        check("fmi3SetFloat64", (a.set_float64)(c, [1u32].as_ptr(), 1, [f64::INFINITY].as_ptr(), 1));
-        check("fmi3SetFloat64", (a.set_float64)(c, [1u32, 2].as_ptr(), 2, [1.0].as_ptr(), 1));
-        check("fmi3GetFloat64", (a.get_float64)(c, [99_999u32].as_ptr(), 1, v.as_mut_ptr(), 1));
-        check("fmi3SetFloat64", (a.set_float64)(c, [2u32, 99_999].as_ptr(), 2, [1.0, 2.0].as_ptr(), 2));
+        check(
+            "fmi3GetFloat64",
+            (a.get_float64)(c, std::ptr::null(), 1, v.as_mut_ptr(), 1),
+        );
+        check(
+            "fmi3GetFloat64",
+            (a.get_float64)(c, [13u32].as_ptr(), 1, std::ptr::null_mut(), 1),
+        );
+        check(
+            "fmi3SetFloat64",
+            (a.set_float64)(c, [1u32].as_ptr(), 1, std::ptr::null(), 1),
+        );
+        check(
+            "fmi3SetFloat64",
+            (a.set_float64)(c, [1u32].as_ptr(), 1, [f64::NAN].as_ptr(), 1),
+        );
+        check(
+            "fmi3SetFloat64",
+            (a.set_float64)(c, [1u32].as_ptr(), 1, [f64::INFINITY].as_ptr(), 1),
+        );
+        check(
+            "fmi3SetFloat64",
+            (a.set_float64)(c, [1u32, 2].as_ptr(), 2, [1.0].as_ptr(), 1),
+        );
+        check(
+            "fmi3GetFloat64",
+            (a.get_float64)(c, [99_999u32].as_ptr(), 1, v.as_mut_ptr(), 1),
+        );
+        check(
+            "fmi3SetFloat64",
+            (a.set_float64)(c, [2u32, 99_999].as_ptr(), 2, [1.0, 2.0].as_ptr(), 2),
+        );
         let mut i = [0];
-        check("fmi3GetInt32", (a.get_int32)(c, [99_999u32].as_ptr(), 1, i.as_mut_ptr(), 1));
-        check("fmi3GetInt32", (a.get_int32)(c, [1u32].as_ptr(), 1, i.as_mut_ptr(), 1));
-        check("fmi3DoStep", (a.do_step)(c, 1e-3, 1e-3, true, std::ptr::null_mut(), std::ptr::null_mut(), std::ptr::null_mut(), std::ptr::null_mut()));
+        check(
+            "fmi3GetInt32",
+            (a.get_int32)(c, [99_999u32].as_ptr(), 1, i.as_mut_ptr(), 1),
+        );
+        check(
+            "fmi3GetInt32",
+            (a.get_int32)(c, [1u32].as_ptr(), 1, i.as_mut_ptr(), 1),
+        );
+        check(
+            "fmi3DoStep",
+            (a.do_step)(
+                c,
+                1e-3,
+                1e-3,
+                true,
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+                std::ptr::null_mut(),
+            ),
+        );
         check("fmi3DoStep", f.step(1e-3, f64::NAN).0);
         check("fmi3DoStep", f.step(1e-3, -1e-3).0);
         check("fmi3DoStep", f.step(0.5, 1e-3).0);
-        check("fmi3GetFMUState", (a.get_fmu_state)(c, std::ptr::null_mut()));
-        check("fmi3DeserializeFMUState", (a.deserialize_fmu_state)(c, std::ptr::null(), 10, &mut std::ptr::null_mut()));
+        check(
+            "fmi3GetFMUState",
+            (a.get_fmu_state)(c, std::ptr::null_mut()),
+        );
+        check(
+            "fmi3DeserializeFMUState",
+            (a.deserialize_fmu_state)(c, std::ptr::null(), 10, &mut std::ptr::null_mut()),
+        );
         check("fmi3DeserializeFMUState", {
             let mut b = before.clone();
             let n = b.len();
             b[n / 2] ^= 0x40;
             (a.deserialize_fmu_state)(c, b.as_ptr(), b.len(), &mut std::ptr::null_mut())
         });
-        check("fmi3GetDirectionalDerivative", (a.get_directional_derivative)(c, [13u32].as_ptr(), 1, [1u32].as_ptr(), 1, std::ptr::null(), 1, v.as_mut_ptr(), 1));
-        check("fmi3GetDirectionalDerivative", (a.get_directional_derivative)(c, [vr3::J_ROTOR].as_ptr(), 1, [1u32].as_ptr(), 1, [1.0].as_ptr(), 1, v.as_mut_ptr(), 1));
-        check("fmi3GetOutputDerivatives", (a.get_output_derivatives)(c, [13u32].as_ptr(), 1, [7].as_ptr(), v.as_mut_ptr(), 1));
+        check(
+            "fmi3GetDirectionalDerivative",
+            (a.get_directional_derivative)(
+                c,
+                [13u32].as_ptr(),
+                1,
+                [1u32].as_ptr(),
+                1,
+                std::ptr::null(),
+                1,
+                v.as_mut_ptr(),
+                1,
+            ),
+        );
+        check(
+            "fmi3GetDirectionalDerivative",
+            (a.get_directional_derivative)(
+                c,
+                [vr3::J_ROTOR].as_ptr(),
+                1,
+                [1u32].as_ptr(),
+                1,
+                [1.0].as_ptr(),
+                1,
+                v.as_mut_ptr(),
+                1,
+            ),
+        );
+        check(
+            "fmi3GetOutputDerivatives",
+            (a.get_output_derivatives)(c, [13u32].as_ptr(), 1, [7].as_ptr(), v.as_mut_ptr(), 1),
+        );
         // Float32 and the other types have no variables: a value reference is refused,
         // naming the type
         let mut fv = [0.0f32];
-        assert_eq!((a.get_float32)(c, [1u32].as_ptr(), 1, fv.as_mut_ptr(), 1), ERROR);
+        assert_eq!(
+            (a.get_float32)(c, [1u32].as_ptr(), 1, fv.as_mut_ptr(), 1),
+            ERROR
+        );
         assert!(f.rec.take().iter().any(|m| m.text.contains("Float32")));
         let mut u8v = [0u8];
-        assert_eq!((a.get_uint8)(c, [1u32].as_ptr(), 1, u8v.as_mut_ptr(), 1), ERROR);
+        assert_eq!(
+            (a.get_uint8)(c, [1u32].as_ptr(), 1, u8v.as_mut_ptr(), 1),
+            ERROR
+        );
         assert!(f.rec.take().iter().any(|m| m.text.contains("UInt8")));
         assert_eq!((a.activate_model_partition)(c, 1, 0.0), ERROR);
-        assert!(f.rec.take().iter().any(|m| m.text.contains("fmi3ActivateModelPartition")));
+        assert!(f
+            .rec
+            .take()
+            .iter()
+            .any(|m| m.text.contains("fmi3ActivateModelPartition")));
     }
     assert_eq!(f.blob().unwrap(), before);
     // still usable
@@ -835,13 +1131,26 @@ fn model_exchange_nan_states_and_wrong_counts_are_refused() {
     assert_eq!(f.set_x(&x[..15]), ERROR);
     let mut dx = vec![0.0; 15];
     // SAFETY: buffer of 15 with a count of 15: the FMU must refuse the count.
-    assert_eq!(unsafe { (f.api.get_continuous_state_derivatives)(f.c, dx.as_mut_ptr(), 15) }, ERROR);
+    assert_eq!(
+        unsafe { (f.api.get_continuous_state_derivatives)(f.c, dx.as_mut_ptr(), 15) },
+        ERROR
+    );
     // SAFETY: NULL with a nonzero count must be refused.
-    assert_eq!(unsafe { (f.api.set_continuous_states)(f.c, std::ptr::null(), 16) }, ERROR);
+    assert_eq!(
+        unsafe { (f.api.set_continuous_states)(f.c, std::ptr::null(), 16) },
+        ERROR
+    );
     assert_eq!(f.set_time(f64::NAN), ERROR);
     let msgs = f.rec.take();
-    for name in ["fmi3SetContinuousStates", "fmi3GetContinuousStateDerivatives", "fmi3SetTime"] {
-        assert!(msgs.iter().any(|m| m.text.contains(name)), "no message naming {name}: {msgs:?}");
+    for name in [
+        "fmi3SetContinuousStates",
+        "fmi3GetContinuousStateDerivatives",
+        "fmi3SetTime",
+    ] {
+        assert!(
+            msgs.iter().any(|m| m.text.contains(name)),
+            "no message naming {name}: {msgs:?}"
+        );
     }
     assert_eq!(f.blob().unwrap(), before);
     let _ = DISCARD;
@@ -859,7 +1168,9 @@ impl SetTime for Fmu3 {
 
 /// The regression inputs of the FMI 3.0 fuzz targets, replayed through the same decoders.
 fn replay(target: &str, run: fn(&[u8])) {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions").join(target);
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/regressions")
+        .join(target);
     let mut n = 0;
     if let Ok(entries) = std::fs::read_dir(&dir) {
         for e in entries {

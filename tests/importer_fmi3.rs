@@ -92,12 +92,16 @@ fn import() -> (Fmi3Import, String) {
          (scripts/test.sh does this before `cargo test`)",
         p.display()
     );
-    let dir = tempfile::Builder::new().prefix("gearbox-fmi3-import").tempdir().unwrap();
+    let dir = tempfile::Builder::new()
+        .prefix("gearbox-fmi3-import")
+        .tempdir()
+        .unwrap();
     zip::ZipArchive::new(std::fs::File::open(&p).unwrap())
         .and_then(|mut z| z.extract(dir.path()))
         .expect("unpack the FMI 3.0 archive");
     let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).unwrap();
-    let imp = Fmi3Import::new(dir, &for_the_fmi_crate(&xml).0).expect("the fmi crate reads the model description");
+    let imp = Fmi3Import::new(dir, &for_the_fmi_crate(&xml).0)
+        .expect("the fmi crate reads the model description");
     (imp, xml)
 }
 
@@ -159,13 +163,18 @@ fn check_outputs(what: &str, y: &[f64; 7], sim: &Drivetrain) {
 fn setup<I: Common + GetSet>(imp: &Fmi3Import, inst: &mut I, sc: &Scenario, u: (f64, f64)) {
     inst.enter_initialization_mode(None, 0.0, None)
         .expect("fmi3EnterInitializationMode");
-    inst.set_int32(&[vr(imp, "model")], &[sc.model as i32]).expect("set model");
-    inst.set_int32(&[vr(imp, "solver")], &[sc.solver as i32]).expect("set solver");
-    inst.set_float64(&[vr(imp, "beta")], &[sc.beta]).expect("set beta");
-    inst.set_boolean(&[vr(imp, "preload")], &[sc.preload]).expect("set preload");
+    inst.set_int32(&[vr(imp, "model")], &[sc.model as i32])
+        .expect("set model");
+    inst.set_int32(&[vr(imp, "solver")], &[sc.solver as i32])
+        .expect("set solver");
+    inst.set_float64(&[vr(imp, "beta")], &[sc.beta])
+        .expect("set beta");
+    inst.set_boolean(&[vr(imp, "preload")], &[sc.preload])
+        .expect("set preload");
     inst.set_float64(&[vr(imp, "Q1"), vr(imp, "Q2")], &[u.0, u.1])
         .expect("set inputs");
-    inst.exit_initialization_mode().expect("fmi3ExitInitializationMode");
+    inst.exit_initialization_mode()
+        .expect("fmi3ExitInitializationMode");
 }
 
 fn run_cs(sc: &Scenario) {
@@ -179,12 +188,14 @@ fn run_cs(sc: &Scenario) {
     setup(&imp, &mut inst, sc, u0);
     let mut sim = Drivetrain::with_inputs(sc.params(), [u0.0, u0.1]).expect("Drivetrain");
     let mut y = [0.0; 7];
-    inst.get_float64(&outs, &mut y).expect("get outputs at t = 0");
+    inst.get_float64(&outs, &mut y)
+        .expect("get outputs at t = 0");
     check_outputs("CS t = 0", &y, &sim);
     let mut t = 0.0;
     for k in 0..sc.steps {
         let (u1, u2) = load(k);
-        inst.set_float64(&[q1, q2], &[u1, u2]).expect("fmi3SetFloat64");
+        inst.set_float64(&[q1, q2], &[u1, u2])
+            .expect("fmi3SetFloat64");
         sim.set_inputs(u1, u2).unwrap();
         inst.get_float64(&outs, &mut y).unwrap();
         check_outputs(&format!("CS step {k}, after the inputs"), &y, &sim);
@@ -214,9 +225,11 @@ fn run_me(sc: &Scenario) {
     assert_eq!(nx, 16);
     assert_eq!(inst.get_number_of_event_indicators().unwrap(), 0);
     let mut flags = fmi::EventFlags::default();
-    inst.update_discrete_states(&mut flags).expect("fmi3UpdateDiscreteStates");
+    inst.update_discrete_states(&mut flags)
+        .expect("fmi3UpdateDiscreteStates");
     assert!(!flags.discrete_states_need_update && !flags.terminate_simulation);
-    inst.enter_continuous_time_mode().expect("fmi3EnterContinuousTimeMode");
+    inst.enter_continuous_time_mode()
+        .expect("fmi3EnterContinuousTimeMode");
 
     let mut sim = Drivetrain::with_inputs(sc.params(), [u0.0, u0.1]).expect("Drivetrain");
     let n = sim.system().dof;
@@ -240,7 +253,12 @@ fn run_me(sc: &Scenario) {
         inst.get_float64(&outs, &mut y).unwrap();
         let zdot = sim.system().derivative(&sim.state(), &sim.inputs());
         for (i, d) in to_core(&dx).iter().enumerate() {
-            assert_eq!(d.to_bits(), zdot[i].to_bits(), "ME step {k}: derivative {i}: {d:e} vs {:e}", zdot[i]);
+            assert_eq!(
+                d.to_bits(),
+                zdot[i].to_bits(),
+                "ME step {k}: derivative {i}: {d:e} vs {:e}",
+                zdot[i]
+            );
         }
         check_outputs(&format!("ME step {k}"), &y, &sim);
         // explicit Euler by the importer; the core gets the very same state
@@ -251,7 +269,8 @@ fn run_me(sc: &Scenario) {
         inst.set_time(t).unwrap();
         inst.set_continuous_states(&x).unwrap();
         let (mut enter, mut term) = (true, true);
-        inst.completed_integrator_step(true, &mut enter, &mut term).unwrap();
+        inst.completed_integrator_step(true, &mut enter, &mut term)
+            .unwrap();
         assert!(!enter && !term);
         sim.set_time(t);
         sim.set_state(&to_core(&x)).unwrap();
@@ -319,8 +338,17 @@ fn the_xml_workaround_removes_only_units_and_nominals() {
     let (stripped, removed) = for_the_fmi_crate(&xml);
     assert!(!removed.is_empty());
     for name in &removed {
-        assert!(["unit", "nominal"].contains(&name.as_str()), "removed {name}");
+        assert!(
+            ["unit", "nominal"].contains(&name.as_str()),
+            "removed {name}"
+        );
     }
-    assert_eq!(xml.matches("<Float64 ").count(), stripped.matches("<Float64 ").count());
-    assert_eq!(xml.matches("valueReference=").count(), stripped.matches("valueReference=").count());
+    assert_eq!(
+        xml.matches("<Float64 ").count(),
+        stripped.matches("<Float64 ").count()
+    );
+    assert_eq!(
+        xml.matches("valueReference=").count(),
+        stripped.matches("valueReference=").count()
+    );
 }

@@ -19,9 +19,9 @@ use std::sync::Mutex;
 pub use fmi_layer::fmi3::abi::sys as sys3;
 use sys3::{
     fmi3Binary, fmi3Boolean, fmi3Byte, fmi3Clock, fmi3DependencyKind, fmi3FMUState, fmi3Float32,
-    fmi3Float64, fmi3Instance, fmi3InstanceEnvironment, fmi3Int16, fmi3Int32, fmi3Int64,
-    fmi3Int8, fmi3IntervalQualifier, fmi3Status, fmi3String, fmi3UInt16, fmi3UInt32, fmi3UInt64,
-    fmi3UInt8, fmi3ValueReference,
+    fmi3Float64, fmi3Instance, fmi3InstanceEnvironment, fmi3Int16, fmi3Int32, fmi3Int64, fmi3Int8,
+    fmi3IntervalQualifier, fmi3Status, fmi3String, fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3UInt8,
+    fmi3ValueReference,
 };
 
 // The FMI 3.0 functions of Gearbox, linked into the including binary (`Api3::linked`).
@@ -395,8 +395,9 @@ impl Fmu3 {
     pub fn step(&self, t: f64, h: f64) -> (fmi3Status, [bool; 3], f64) {
         let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
         // SAFETY: out-pointers to locals.
-        let s =
-            unsafe { (self.api.do_step)(self.c, t, h, true, &mut e, &mut term, &mut early, &mut last) };
+        let s = unsafe {
+            (self.api.do_step)(self.c, t, h, true, &mut e, &mut term, &mut early, &mut last)
+        };
         (s, [e, term, early], last)
     }
     pub fn set_x(&self, x: &[f64]) -> fmi3Status {
@@ -461,8 +462,9 @@ impl Fmu3 {
     pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi3FMUState, fmi3Status> {
         let mut s: fmi3FMUState = std::ptr::null_mut();
         // SAFETY: buffer valid for its length; out-pointer to a local.
-        let st =
-            unsafe { (self.api.deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), &mut s) };
+        let st = unsafe {
+            (self.api.deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), &mut s)
+        };
         if st == OK {
             Ok(s)
         } else {
@@ -667,13 +669,23 @@ pub fn run_calls3(data: &[u8]) {
             match op {
                 0 => ("fmi3EnterInitializationMode", {
                     let t0 = if b.bool() { 0.0 } else { b.f64() };
-                    let r = (api.enter_initialization_mode)(c, b.bool(), b.f64(), t0, b.bool(), b.f64());
+                    let r = (api.enter_initialization_mode)(
+                        c,
+                        b.bool(),
+                        b.f64(),
+                        t0,
+                        b.bool(),
+                        b.f64(),
+                    );
                     if r == OK {
                         t = t0;
                     }
                     r
                 }),
-                1 => ("fmi3ExitInitializationMode", (api.exit_initialization_mode)(c)),
+                1 => (
+                    "fmi3ExitInitializationMode",
+                    (api.exit_initialization_mode)(c),
+                ),
                 2 => ("fmi3EnterEventMode", (api.enter_event_mode)(c)),
                 3 => ("fmi3Terminate", (api.terminate)(c)),
                 4 => ("fmi3Reset", {
@@ -722,11 +734,12 @@ pub fn run_calls3(data: &[u8]) {
                         (api.get_boolean)(c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr(), v.len())
                     })
                 }
-                12 | 13 | 14 => ("fmi3DoStep", {
+                12..=14 => ("fmi3DoStep", {
                     let tc = if b.u8() % 8 == 0 { b.f64() } else { t };
                     let h = b.step_size();
                     let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
-                    let r = (api.do_step)(c, tc, h, b.bool(), &mut e, &mut term, &mut early, &mut last);
+                    let r =
+                        (api.do_step)(c, tc, h, b.bool(), &mut e, &mut term, &mut early, &mut last);
                     if r == OK {
                         assert!(!e && !term && !early, "fmi3DoStep flags {e} {term} {early}");
                         assert!(last.is_finite(), "lastSuccessfulTime {last}");
@@ -736,7 +749,10 @@ pub fn run_calls3(data: &[u8]) {
                     r
                 }),
                 15 => ("fmi3EnterStepMode", (api.enter_step_mode)(c)),
-                16 => ("fmi3EnterContinuousTimeMode", (api.enter_continuous_time_mode)(c)),
+                16 => (
+                    "fmi3EnterContinuousTimeMode",
+                    (api.enter_continuous_time_mode)(c),
+                ),
                 17 => ("fmi3UpdateDiscreteStates", {
                     let mut fl = [true; 5];
                     let mut next = f64::NAN;
@@ -801,7 +817,17 @@ pub fn run_calls3(data: &[u8]) {
                         let mut seed = seed;
                         seed.resize(n, 0.5);
                         out.resize(n, 0.0);
-                        f(c, u.as_ptr(), u.len(), k.as_ptr(), k.len(), seed.as_ptr(), b.len_for(n).min(n), out.as_mut_ptr(), b.len_for(n).min(n))
+                        f(
+                            c,
+                            u.as_ptr(),
+                            u.len(),
+                            k.as_ptr(),
+                            k.len(),
+                            seed.as_ptr(),
+                            b.len_for(n).min(n),
+                            out.as_mut_ptr(),
+                            b.len_for(n).min(n),
+                        )
                     })
                 }
                 24 => ("fmi3GetFMUState", {
@@ -843,7 +869,14 @@ pub fn run_calls3(data: &[u8]) {
                         let vrs = b.vrs();
                         let orders: Vec<i32> = vrs.iter().map(|_| b.i32() % 3).collect();
                         let mut v = vec![0.0; vrs.len()];
-                        (api.get_output_derivatives)(c, vrs.as_ptr(), vrs.len(), orders.as_ptr(), v.as_mut_ptr(), v.len())
+                        (api.get_output_derivatives)(
+                            c,
+                            vrs.as_ptr(),
+                            vrs.len(),
+                            orders.as_ptr(),
+                            v.as_mut_ptr(),
+                            v.len(),
+                        )
                     })
                 }
                 29 => {
@@ -858,22 +891,43 @@ pub fn run_calls3(data: &[u8]) {
                             let mut ind = vec![0u32; m];
                             let mut ei = vec![0usize; m];
                             let mut k = vec![0 as fmi3DependencyKind; m];
-                            (api.get_variable_dependencies)(c, v, ed.as_mut_ptr(), ind.as_mut_ptr(), ei.as_mut_ptr(), k.as_mut_ptr(), m)
+                            (api.get_variable_dependencies)(
+                                c,
+                                v,
+                                ed.as_mut_ptr(),
+                                ind.as_mut_ptr(),
+                                ei.as_mut_ptr(),
+                                k.as_mut_ptr(),
+                                m,
+                            )
                         } else {
                             r
                         }
                     })
                 }
-                30 => ("fmi3EnterConfigurationMode", (api.enter_configuration_mode)(c)),
-                31 => ("fmi3ExitConfigurationMode", (api.exit_configuration_mode)(c)),
+                30 => (
+                    "fmi3EnterConfigurationMode",
+                    (api.enter_configuration_mode)(c),
+                ),
+                31 => (
+                    "fmi3ExitConfigurationMode",
+                    (api.exit_configuration_mode)(c),
+                ),
                 32 => ("fmi3SetFloat32", {
                     let vrs = b.vrs();
                     let vals = vec![1.0f32; vrs.len()];
                     (api.set_float32)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
                 }),
-                33 => ("fmi3EvaluateDiscreteStates", (api.evaluate_discrete_states)(c)),
+                33 => (
+                    "fmi3EvaluateDiscreteStates",
+                    (api.evaluate_discrete_states)(c),
+                ),
                 34 => ("fmi3SetDebugLogging", {
-                    let cats = [c"logStatusError".as_ptr(), c"logCalls".as_ptr(), c"nonsense".as_ptr()];
+                    let cats = [
+                        c"logStatusError".as_ptr(),
+                        c"logCalls".as_ptr(),
+                        c"nonsense".as_ptr(),
+                    ];
                     let n = usize::from(b.u8() % 4);
                     (api.set_debug_logging)(c, b.bool(), n, cats.as_ptr())
                 }),
@@ -994,7 +1048,11 @@ pub fn run_state_blobs3(data: &[u8]) {
         }
         Err(st) => {
             valid_status3(st, "fmi3DeserializeFMUState");
-            assert_eq!(before, f.blob(), "a rejected deserialization changed the instance");
+            assert_eq!(
+                before,
+                f.blob(),
+                "a rejected deserialization changed the instance"
+            );
         }
     }
     f.assert_clean();

@@ -537,7 +537,9 @@ impl Func {
                 // FMI 3.0 section 3.2: in Continuous-Time Mode only Float inputs may be set
                 // (continuous-time variables); other types change only at events.
                 Func::SetReal => INSTANTIATED | INIT | EVENT | CONT,
-                Func::SetInteger | Func::SetBoolean | Func::SetString => INSTANTIATED | INIT | EVENT,
+                Func::SetInteger | Func::SetBoolean | Func::SetString => {
+                    INSTANTIATED | INIT | EVENT
+                }
                 Func::EnterContinuousTimeMode => EVENT,
                 Func::CompletedIntegratorStep | Func::SetContinuousStates => CONT,
                 Func::SetTime => EVENT | CONT,
