@@ -1200,3 +1200,25 @@ fn fuzz_regressions_fmi3_state_blobs() {
         fmi3h::run_state_blobs3(&seed);
     }
 }
+
+/// Pseudo-random inputs (xorshift64, fixed seed) through both decoders: a short, deterministic
+/// fuzz run inside `cargo test`.
+#[test]
+fn fmi3_decoders_survive_pseudo_random_inputs() {
+    let mut s = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        s
+    };
+    for i in 0..300 {
+        let len = 8 + (next() % 400) as usize;
+        let data: Vec<u8> = (0..len).map(|_| next() as u8).collect();
+        if i % 2 == 0 {
+            fmi3h::run_calls3(&data);
+        } else {
+            fmi3h::run_state_blobs3(&data);
+        }
+    }
+}
