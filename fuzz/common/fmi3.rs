@@ -1,6 +1,6 @@
 //! FMI 3.0 counterpart of `harness.rs`, shared by the FMI 3.0 fuzz targets
-//! (`fuzz/fuzz_targets/fmi3_*.rs`), `tests/conformance_fmi3.rs`, `tests/robustness_fmi3`-style
-//! regression replays and `benches/fmi3.rs` (each includes this file with `#[path]`):
+//! (`fuzz/fuzz_targets/fmi3_*.rs`), `tests/conformance_fmi3.rs` (which also replays their
+//! regressions) and `benches/fmi3.rs` (each includes this file with `#[path]`):
 //!
 //! - [`Api3`]: the FMI 3.0 C API as a table of function pointers, either loaded with `dlopen`
 //!   from a shared library (the binary inside `target/fmu/fmi3/Gearbox.fmu`) or linked: this
