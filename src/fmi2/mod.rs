@@ -394,11 +394,13 @@ impl Model for GearboxFmu {
                 match &mut self.sim {
                     Some(sim) => {
                         let mut u = sim.inputs();
-                        let mut du = sim.input_slopes();
                         u[i] = value;
-                        du[i] = 0.0;
                         sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
-                        sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+                        let mut du = sim.input_slopes();
+                        if du[i] != 0.0 {
+                            du[i] = 0.0;
+                            sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+                        }
                     }
                     None => {
                         self.inputs[i] = value;
@@ -409,6 +411,32 @@ impl Model for GearboxFmu {
             }
             _ => self.set_real_param(var, value),
         }
+    }
+
+    fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
+        let Some(sim) = &mut self.sim else {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                self.set_real(vr, x)?;
+            }
+            return Ok(());
+        };
+        // Both inputs in one update of the running model; a newly set input holds (slope 0).
+        let (mut u, mut du) = (sim.inputs(), sim.input_slopes());
+        let ramping = du;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let i = match Var::from_vr(vr) {
+                Some(Var::Q1) => 0,
+                Some(Var::Q2) => 1,
+                _ => return Err(unknown(vr, "Real input")),
+            };
+            u[i] = x;
+            du[i] = 0.0;
+        }
+        sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
+        if du != ramping {
+            sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+        }
+        Ok(())
     }
 
     fn get_integer(&self, vr: u32) -> ModelResult<i32> {
@@ -520,7 +548,9 @@ impl Model for GearboxFmu {
     }
 
     fn get_continuous_states(&self, x: &mut [f64]) -> ModelResult<()> {
-        let sim = self.running()?;
+        // In Initialization Mode (where FMI 2.0 section 3.2.3 allows this call) the states are
+        // the initial ones the present parameters and inputs give, as for `get_real` of x[k].
+        let sim = self.current()?;
         let (z, n) = (sim.state(), sim.system().dof);
         for (k, xk) in x.iter_mut().enumerate() {
             *xk = fmi_index(k, n).map_or(0.0, |i| z[i]);
