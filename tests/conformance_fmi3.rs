@@ -434,13 +434,7 @@ fn with_state(f: &Fmu3, body: impl FnOnce(fmi3h::sys3::fmi3FMUState) -> u32) -> 
 /// Where the FMU answers a call the standard allows with an error: (ME?, function, state,
 /// status, why). Listed, not hidden: the matrix fails when one of these changes, so a fix
 /// must remove its entry.
-const DEVIATIONS: &[(bool, F, St, u32, &str)] = &[(
-    true,
-    F::GetContinuousStateDerivatives,
-    Init,
-    ERROR,
-    "the model is built at fmi3ExitInitializationMode; before it the derivatives are not computed",
-)];
+const DEVIATIONS: &[(bool, F, St, u32, &str)] = &[];
 
 fn run_matrix(me: bool) {
     let mut failures = Vec::new();

@@ -155,12 +155,6 @@ impl GearboxFmu {
         })
     }
 
-    fn running(&self) -> ModelResult<&Drivetrain> {
-        self.sim
-            .as_ref()
-            .ok_or_else(|| ModelError::error("the model is not initialized"))
-    }
-
     /// The parameters as they will be (or were) used, with the geometry switch applied.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -575,7 +569,8 @@ impl Model for GearboxFmu {
     }
 
     fn get_derivatives(&self, dx: &mut [f64]) -> ModelResult<()> {
-        let sim = self.running()?;
+        // In initialization mode: the derivatives of the state initialization would start from.
+        let sim = self.current()?;
         let zdot = sim.system().derivative(&sim.state(), &sim.inputs());
         let n = sim.system().dof;
         for (k, d) in dx.iter_mut().enumerate() {

@@ -154,20 +154,21 @@ def static_inputs(names_values):
 
 
 @pytest.mark.parametrize(
-    "name, start, inputs",
+    "name, states, start, inputs",
     [
-        ("Rotor", {}, {"v": (8.0, 11.0, 12.0), "omega": (1.6, 1.9, 2.0), "pitch": (0.0, 0.0, 0.05)}),
-        # the variable-speed law below rated speed, so that Q2 follows omega_gen
-        ("Generator", {"mode": 2}, {"omega_gen": (100.0, 120.0, 140.0)}),
+        ("Rotor", 0, {}, {"v": (8.0, 11.0, 12.0), "omega": (1.6, 1.9, 2.0), "pitch": (0.0, 0.0, 0.05)}),
+        # the variable-speed law below rated speed, so that Q2 follows omega_gen; without lag
+        # (tau = 0) the Generator's one state, the lag, is unused and Q2 is algebraic
+        ("Generator", 1, {"mode": 2}, {"omega_gen": (100.0, 120.0, 140.0)}),
     ],
 )
-def test_stateless_fmus_me_agree_with_cs(repo_root, name, start, inputs):
-    """Rotor and Generator have no continuous states in ME: their outputs are the same static
-    maps of the inputs as in CS, so both interfaces must agree to round-off at every point."""
+def test_algebraic_fmus_me_agree_with_cs(repo_root, name, states, start, inputs):
+    """Rotor (no states) and Generator without lag: their outputs are the same static maps of
+    the inputs in ME as in CS, so both interfaces must agree to round-off at every point."""
     path = repo_root / "target" / "fmu" / f"{name}.fmu"
     md = read_model_description(str(path))
     assert md.modelExchange is not None and md.coSimulation is not None
-    assert md.numberOfContinuousStates == 0
+    assert md.numberOfContinuousStates == states
     outputs = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
     me, cs = both(path, start, static_inputs(inputs), outputs)
     me, cs = on_grid(me), on_grid(cs)
@@ -176,3 +177,29 @@ def test_stateless_fmus_me_agree_with_cs(repo_root, name, start, inputs):
         err = np.max(np.abs(me[o] - cs[o]))
         assert err <= 1e-12 * scale, f"{name}.{o}: max |ME - CS| = {err:.3e}, scale {scale:.3e}"
         assert np.ptp(cs[o]) > 0.0, f"{name}.{o} never changes: the inputs do not exercise it"
+
+
+def test_generator_lag_in_me_follows_the_exact_cs_lag(repo_root):
+    """With tau > 0 the Generator's torque is its ME state q_lag, d q/dt = (target - q)/tau. The
+    CS step solves that exactly for the speed held over a step (the speed here is piecewise
+    constant), so CVODE's ME result must agree with it within the solver tolerance: after each
+    speed step the lag moves by |dQ| ~ 2e3 N.m, and rtol = 1e-10 on it allows ~1e-6 of the
+    torque scale over the few hundred internal steps of the run."""
+    path = repo_root / "target" / "fmu" / "Generator.fmu"
+    md = read_model_description(str(path))
+    assert md.numberOfContinuousStates == 1
+    inputs = static_inputs({"omega_gen": (100.0, 120.0, 140.0)})
+    me, cs = both(path, {"mode": 2, "tau": 0.02}, inputs, ["Q2", "P_el"])
+    me, cs = on_grid(me), on_grid(cs)
+    scale = np.max(np.abs(cs["Q2"]))
+    assert np.ptp(cs["Q2"]) > 0.1 * scale
+    # the lag: 0.02 s after the step at 0.05 s Q2 has covered 1 - exp(-1) of its jump, and
+    # 1 - exp(-3.5) by the next step at 0.12 s, so the fraction of the latter is their ratio
+    t = cs["time"]
+    k = np.flatnonzero(np.isclose(t, 0.07, atol=1e-9))[0]
+    k0 = np.flatnonzero(np.isclose(t, 0.05, atol=1e-9))[0]
+    q_end = cs["Q2"][np.flatnonzero(np.isclose(t, 0.12, atol=1e-9))[0]]
+    covered = (cs["Q2"][k] - cs["Q2"][k0]) / (q_end - cs["Q2"][k0])
+    assert abs(covered - (1 - np.exp(-1)) / (1 - np.exp(-3.5))) < 1e-3, covered
+    err = np.max(np.abs(me["Q2"] - cs["Q2"]))
+    assert err <= 1e-6 * scale, f"max |ME - CS| = {err:.3e}, scale {scale:.3e}"

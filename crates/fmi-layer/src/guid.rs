@@ -179,7 +179,9 @@ pub fn guid<M: Model>() -> String {
     static KNOWN: OnceLock<Mutex<Vec<(TypeId, String)>>> = OnceLock::new();
     let id = TypeId::of::<M>();
     let known = KNOWN.get_or_init(|| Mutex::new(Vec::new()));
-    let mut list = known.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut list = known
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     if let Some((_, g)) = list.iter().find(|(t, _)| *t == id) {
         return g.clone();
     }

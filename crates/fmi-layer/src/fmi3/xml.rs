@@ -341,7 +341,9 @@ fn description<M: Model>() -> FmiModelDescription {
         needs_completed_integrator_step: (!cs).then_some(false),
         can_handle_variable_communication_step_size: cs.then_some(true),
         max_output_derivative_order: cs.then_some(info.max_output_derivative_order),
-        has_event_mode: cs.then_some(false),
+        // Event Mode works (with `eventModeUsed`, after initialization and on request), though
+        // no event ever happens.
+        has_event_mode: cs.then_some(true),
         provides_intermediate_update: cs.then_some(false),
     };
     FmiModelDescription {
