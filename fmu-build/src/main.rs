@@ -1,11 +1,19 @@
-//! `fmu-build`: builds each FMU crate's cdylib in release mode and writes
+//! `fmu-build`: builds each FMU crate's cdylib for every platform in release mode and writes
 //! `target/fmu/<ModelIdentifier>.fmu` with `modelDescription.xml`, `documentation/index.html`
-//! and `binaries/linux64/<ModelIdentifier>.so`, then reads the archive back and checks it.
+//! and `binaries/{linux64,win64,darwin64}/<ModelIdentifier>.{so,dll,dylib}`, checks every
+//! binary (exports, imports, Mach-O headers: `src/exports.rs`), then reads the archive back and
+//! checks it again. Targets, FMI versions and their platform directories: `src/platform.rs`.
 //!
-//! Usage: `cargo run -p fmu-build --release [-- [--only <crate>] [--check-committed | --update-committed]]`
+//! Usage: `cargo run -p fmu-build --release [-- [--only <crate>] [--out-dir <dir>] [--check-committed | --update-committed]]`
 //! - `--only <crate>`: package only that crate;
+//! - `--out-dir <dir>`: write the archives there instead of `target/fmu/` (no system files
+//!   with `--only`);
 //! - `--check-committed`: fail when a committed `modelDescription.xml` differs from the table;
 //! - `--update-committed`: rewrite the committed files from the table.
+//!
+//! `FMU_PLATFORMS=linux` (or `windows`, `darwin`, comma-separated) restricts a developer's build;
+//! the archives then say so on the console. By default every platform is built, and a missing
+//! tool is an error.
 //!
 //! After the FMUs it writes the co-simulation system of `src/system.rs` as
 //! `target/fmu/OspSystemStructure.xml` (libcosim) and `target/fmu/Drivetrain.ssp` (SSP 1.0,
@@ -13,13 +21,26 @@
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 
+mod exports;
+mod platform;
 mod system;
 
-use fmi_layer::{
-    check_table, documentation_html, guid, model_description_xml, Model, EXPORTED_FUNCTIONS,
-};
+use fmi_layer::{check_table, documentation_html, guid, model_description_xml, Model};
+use platform::{FmiVersion, Os, Toolchain, FMI2};
+
+/// The description files of one FMI version of an FMU.
+struct Variant {
+    /// The FMI version: exports and platform directories.
+    version: &'static FmiVersion,
+    /// `modelDescription.xml`.
+    xml: fn() -> String,
+    /// `documentation/index.html`.
+    docs: fn() -> String,
+    /// The GUID (FMI 2) or instantiation token (FMI 3).
+    guid: fn() -> String,
+}
 
 /// One FMU to package.
 struct Fmu {
@@ -27,16 +48,12 @@ struct Fmu {
     crate_name: &'static str,
     /// `modelIdentifier`.
     model_identifier: fn() -> &'static str,
-    /// `modelDescription.xml`.
-    xml: fn() -> String,
-    /// `documentation/index.html`.
-    docs: fn() -> String,
-    /// The GUID.
-    guid: fn() -> String,
     /// Table consistency check.
     check: fn() -> std::result::Result<(), Vec<String>>,
-    /// The committed copy of `modelDescription.xml`, relative to the workspace root.
+    /// The committed copy of the FMI 2.0 `modelDescription.xml`, relative to the workspace root.
     committed_xml: Option<&'static str>,
+    /// Its FMI versions; the first is FMI 2.0.
+    variants: Vec<Variant>,
 }
 
 fn identifier<M: Model>() -> &'static str {
@@ -48,11 +65,14 @@ impl Fmu {
         Fmu {
             crate_name,
             model_identifier: identifier::<M>,
-            xml: model_description_xml::<M>,
-            docs: documentation_html::<M>,
-            guid: guid::<M>,
             check: check_table::<M>,
             committed_xml,
+            variants: vec![Variant {
+                version: &FMI2,
+                xml: model_description_xml::<M>,
+                docs: documentation_html::<M>,
+                guid: guid::<M>,
+            }],
         }
     }
 }
@@ -69,6 +89,7 @@ fn fmus() -> Vec<Fmu> {
     ]
 }
 
+/// Errors are messages that name the file, the tool or the setting and the reason.
 type Result<T = ()> = std::result::Result<T, String>;
 
 fn workspace_root() -> PathBuf {
@@ -78,95 +99,24 @@ fn workspace_root() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("."))
 }
 
-fn target_dir(root: &Path) -> PathBuf {
+/// cargo's target directory (`CARGO_TARGET_DIR` or `<root>/target`).
+pub fn target_dir(root: &Path) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"))
 }
 
-fn build_cdylib(root: &Path, crate_name: &str) -> Result<PathBuf> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
-        .current_dir(root)
-        .args(["build", "--release", "-p", crate_name, "--lib"])
-        .status()
-        .map_err(|e| format!("cannot run {cargo}: {e}"))?;
-    if !status.success() {
-        return Err(format!(
-            "cargo build --release -p {crate_name} --lib failed ({status})"
-        ));
-    }
-    let so = target_dir(root)
-        .join("release")
-        .join(format!("lib{}.so", crate_name.replace('-', "_")));
-    if !so.is_file() {
-        return Err(format!("{} was not built", so.display()));
-    }
-    Ok(so)
-}
-
-/// The dynamic symbols a shared library defines (`nm -D --defined-only`).
-fn exported_symbols(so: &Path) -> Result<Vec<String>> {
-    let out = Command::new("nm")
-        .args(["-D", "--defined-only", "--format=posix"])
-        .arg(so)
-        .output()
-        .map_err(|e| format!("cannot run nm: {e}"))?;
-    if !out.status.success() {
-        return Err(format!(
-            "nm failed on {}: {}",
-            so.display(),
-            String::from_utf8_lossy(&out.stderr)
-        ));
-    }
-    Ok(String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter_map(|l| l.split_whitespace().next())
-        .map(|s| s.split('@').next().unwrap_or(s).to_string())
-        .collect())
-}
-
-fn check_exports(so: &Path) -> Result {
-    let syms = exported_symbols(so)?;
-    let missing: Vec<&str> = EXPORTED_FUNCTIONS
-        .iter()
-        .copied()
-        .filter(|f| !syms.iter().any(|s| s == f))
-        .collect();
-    let extra: Vec<&String> = syms
-        .iter()
-        .filter(|s| !EXPORTED_FUNCTIONS.contains(&s.as_str()))
-        .collect();
-    if !missing.is_empty() {
-        return Err(format!(
-            "{} does not export {}",
-            so.display(),
-            missing.join(", ")
-        ));
-    }
-    if !extra.is_empty() {
-        return Err(format!(
-            "{} exports symbols besides the FMI functions: {:?} (see crates/fmi-layer/fmi2.map)",
-            so.display(),
-            extra
-        ));
-    }
-    Ok(())
-}
-
-fn write_fmu(path: &Path, id: &str, xml: &str, docs: &str, so: &[u8]) -> Result {
+fn write_fmu(path: &Path, xml: &str, docs: &str, binaries: &[(String, Vec<u8>)]) -> Result {
     let file = std::fs::File::create(path)
         .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflate = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
-    let entries: [(String, &[u8]); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{id}.so"), so),
-        ("documentation/index.html".into(), docs.as_bytes()),
-    ];
+    let mut entries: Vec<(&str, &[u8])> = vec![("modelDescription.xml", xml.as_bytes())];
+    entries.extend(binaries.iter().map(|(n, b)| (n.as_str(), b.as_slice())));
+    entries.push(("documentation/index.html", docs.as_bytes()));
     for (name, bytes) in entries {
-        zip.start_file(name.as_str(), deflate)
+        zip.start_file(name, deflate)
             .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
         zip.write_all(bytes)
             .map_err(|e| format!("{}: {name}: {e}", path.display()))?;
@@ -186,14 +136,26 @@ fn read_entry(archive: &mut zip::ZipArchive<std::fs::File>, name: &str) -> Resul
     Ok(v)
 }
 
+/// One binary of an archive: its entry name and what it is built from.
+struct Entry {
+    name: String,
+    file_name: String,
+    binary: &'static platform::Binary,
+}
+
 /// Read the archive back: entries present, XML and docs equal to the table's, the GUID in the
-/// XML equal to the binary's, every FMI function exported and nothing else.
-fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
-    let id = (fmu.model_identifier)();
+/// XML, every binary exporting every FMI function and nothing else (and the platform checks
+/// of [`exports::check_binary`]).
+fn verify_fmu(
+    path: &Path,
+    variant: &Variant,
+    binaries: &[Entry],
+    tools: &exports::Tools,
+    tmp: &Path,
+) -> Result {
     let file =
         std::fs::File::open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
     let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
-    let so_name = format!("binaries/linux64/{id}.so");
     let mut names: Vec<String> = archive
         .file_names()
         .map(|n| {
@@ -205,8 +167,8 @@ fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
     let mut expected = vec![
         "documentation/index.html".to_string(),
         "modelDescription.xml".to_string(),
-        so_name.clone(),
     ];
+    expected.extend(binaries.iter().map(|b| b.name.clone()));
     expected.sort();
     if names != expected {
         return Err(format!(
@@ -216,29 +178,40 @@ fn verify_fmu(path: &Path, fmu: &Fmu, tmp: &Path) -> Result {
     }
     let xml = String::from_utf8(read_entry(&mut archive, "modelDescription.xml")?)
         .map_err(|_| "modelDescription.xml is not UTF-8".to_string())?;
-    if xml != (fmu.xml)() {
+    if xml != (variant.xml)() {
         return Err(format!(
             "{}: modelDescription.xml differs from the table",
             path.display()
         ));
     }
-    let guid = (fmu.guid)();
-    if !xml.contains(&format!("guid=\"{guid}\"")) {
+    let guid = (variant.guid)();
+    if !xml.contains(&format!("\"{guid}\"")) {
         return Err(format!(
             "{}: modelDescription.xml does not carry GUID {guid}",
             path.display()
         ));
     }
-    if read_entry(&mut archive, "documentation/index.html")? != (fmu.docs)().into_bytes() {
+    if read_entry(&mut archive, "documentation/index.html")? != (variant.docs)().into_bytes() {
         return Err(format!(
             "{}: documentation/index.html differs",
             path.display()
         ));
     }
-    let so = read_entry(&mut archive, &so_name)?;
-    let extracted = tmp.join(format!("{id}.so"));
-    std::fs::write(&extracted, &so).map_err(|e| format!("{}: {e}", extracted.display()))?;
-    check_exports(&extracted)?;
+    for b in binaries {
+        let bytes = read_entry(&mut archive, &b.name)?;
+        let dir = tmp.join(b.binary.dir);
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let extracted = dir.join(&b.file_name);
+        std::fs::write(&extracted, &bytes).map_err(|e| format!("{}: {e}", extracted.display()))?;
+        exports::check_binary(
+            tools,
+            &extracted,
+            &b.file_name,
+            b.binary.targets,
+            variant.version.exports,
+        )
+        .map_err(|e| format!("{}: {}: {e}", path.display(), b.name))?;
+    }
     Ok(())
 }
 
@@ -247,7 +220,7 @@ fn committed(root: &Path, fmu: &Fmu, update: bool) -> Result {
         return Ok(());
     };
     let path = root.join(rel);
-    let xml = (fmu.xml)();
+    let xml = (fmu.variants[0].xml)();
     if update {
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -268,7 +241,88 @@ fn committed(root: &Path, fmu: &Fmu, update: bool) -> Result {
     Ok(())
 }
 
-fn package(root: &Path, fmu: &Fmu) -> Result<PathBuf> {
+/// Builds the binaries of one FMI version of `fmu` for the selected operating systems, checks
+/// each, writes the archive and reads it back. Returns the archive and its binaries' entries.
+fn package_variant(
+    root: &Path,
+    out_root: &Path,
+    fmu: &Fmu,
+    variant: &Variant,
+    toolchain: &Toolchain,
+    oses: &[Os],
+) -> Result<(PathBuf, Vec<String>)> {
+    let id = (fmu.model_identifier)();
+    let version = variant.version;
+    let work = target_dir(root)
+        .join("fmu-build")
+        .join(fmu.crate_name)
+        .join(version.version);
+    let mut binaries = Vec::new();
+    let mut entries = Vec::new();
+    let mut left_out = Vec::new();
+    for binary in version.binaries {
+        if !oses.contains(&binary.os()) {
+            left_out.push(binary.dir);
+            continue;
+        }
+        let file_name = format!("{id}.{}", binary.os().extension());
+        let mut thin = Vec::new();
+        for target in binary.targets {
+            thin.push(toolchain.build(
+                root,
+                &work,
+                fmu.crate_name,
+                target,
+                version.features,
+                version.exports,
+                &file_name,
+            )?);
+        }
+        let merged = work.join(binary.dir).join(&file_name);
+        std::fs::create_dir_all(work.join(binary.dir))
+            .map_err(|e| format!("{}: {e}", work.display()))?;
+        if thin.len() == 1 {
+            std::fs::copy(&thin[0], &merged)
+                .map_err(|e| format!("cannot copy {}: {e}", thin[0].display()))?;
+        } else {
+            toolchain.lipo(&thin, &merged)?;
+        }
+        exports::check_binary(
+            &toolchain.tools,
+            &merged,
+            &file_name,
+            binary.targets,
+            version.exports,
+        )?;
+        let bytes = std::fs::read(&merged).map_err(|e| format!("{}: {e}", merged.display()))?;
+        let name = format!("binaries/{}/{file_name}", binary.dir);
+        binaries.push((name.clone(), bytes));
+        entries.push(Entry {
+            name,
+            file_name,
+            binary,
+        });
+    }
+    let out_dir = out_root.join(version.archive_dir);
+    std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+    let fmu_path = out_dir.join(format!("{id}.fmu"));
+    write_fmu(&fmu_path, &(variant.xml)(), &(variant.docs)(), &binaries)?;
+    let tmp = out_dir.join(format!(".{id}.check"));
+    std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let verified = verify_fmu(&fmu_path, variant, &entries, &toolchain.tools, &tmp);
+    let _ = std::fs::remove_dir_all(&tmp);
+    verified?;
+    if !left_out.is_empty() {
+        eprintln!(
+            "fmu-build: WARNING: {} lacks {} (FMU_PLATFORMS restricts the build; not for distribution)",
+            fmu_path.display(),
+            left_out.join(", ")
+        );
+    }
+    Ok((fmu_path, entries.into_iter().map(|e| e.name).collect()))
+}
+
+fn package(root: &Path, out_root: &Path, fmu: &Fmu, toolchain: &Toolchain, oses: &[Os]) -> Result {
     (fmu.check)().map_err(|p| {
         format!(
             "{}: inconsistent variable table:\n  {}",
@@ -276,34 +330,41 @@ fn package(root: &Path, fmu: &Fmu) -> Result<PathBuf> {
             p.join("\n  ")
         )
     })?;
-    let id = (fmu.model_identifier)();
-    let so_path = build_cdylib(root, fmu.crate_name)?;
-    check_exports(&so_path)?;
-    let so = std::fs::read(&so_path).map_err(|e| format!("{}: {e}", so_path.display()))?;
-    let out_dir = target_dir(root).join("fmu");
-    std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
-    let fmu_path = out_dir.join(format!("{id}.fmu"));
-    write_fmu(&fmu_path, id, &(fmu.xml)(), &(fmu.docs)(), &so)?;
-    let tmp = out_dir.join(format!(".{id}.check"));
-    std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    let verified = verify_fmu(&fmu_path, fmu, &tmp);
-    let _ = std::fs::remove_dir_all(&tmp);
-    verified?;
-    Ok(fmu_path)
+    for variant in &fmu.variants {
+        let (path, binaries) = package_variant(root, out_root, fmu, variant, toolchain, oses)?;
+        let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        println!(
+            "{}: {} (FMI {}, {}, {:.1} MiB, {})",
+            fmu.crate_name,
+            path.display(),
+            variant.version.version,
+            binaries.join(" "),
+            size as f64 / (1024.0 * 1024.0),
+            (variant.guid)()
+        );
+    }
+    Ok(())
 }
 
 fn run() -> Result {
     let mut only = None;
+    let mut out_dir_arg = None;
     let (mut check, mut update) = (false, false);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--only" => only = Some(args.next().ok_or("--only needs a crate name")?),
+            "--out-dir" => {
+                out_dir_arg = Some(PathBuf::from(
+                    args.next().ok_or("--out-dir needs a directory")?,
+                ))
+            }
             "--check-committed" => check = true,
             "--update-committed" => update = true,
             "-h" | "--help" => {
                 println!(
-                    "usage: fmu-build [--only <crate>] [--check-committed | --update-committed]"
+                    "usage: fmu-build [--only <crate>] [--out-dir <dir>] [--check-committed | --update-committed]\n\
+                     environment: FMU_PLATFORMS=linux,windows,darwin restricts the platforms (default: all)"
                 );
                 return Ok(());
             }
@@ -322,26 +383,40 @@ fn run() -> Result {
     if selected.is_empty() {
         return Err(format!("no FMU crate named {}", only.unwrap_or_default()));
     }
-    for fmu in selected {
-        if check || update {
-            committed(&root, fmu, update)?;
-            continue;
-        }
-        let path = package(&root, fmu)?;
-        println!("{}: {} ({})", fmu.crate_name, path.display(), (fmu.guid)());
-    }
     if check || update {
+        for fmu in selected {
+            committed(&root, fmu, update)?;
+        }
         return system::SYSTEM.check();
+    }
+    let oses = platform::selected_oses(std::env::var("FMU_PLATFORMS").ok().as_deref())?;
+    let toolchain = Toolchain::find(&root)?;
+    for os in &oses {
+        if let Some(m) = toolchain.missing(*os) {
+            return Err(format!("cannot build the {} binaries: {m}", os.key()));
+        }
+    }
+    let out_dir = out_dir_arg
+        .clone()
+        .unwrap_or_else(|| target_dir(&root).join("fmu"));
+    for fmu in selected {
+        package(&root, &out_dir, fmu, &toolchain, &oses)?;
+    }
+    if only.is_some() && out_dir_arg.is_some() {
+        return Ok(());
     }
     // The system files embed or reference every FMU: write them when all are packaged (with
     // `--only`, the others from an earlier run).
-    let out_dir = target_dir(&root).join("fmu");
     let (osp, ssp) = system::package(&system::SYSTEM, &out_dir)?;
     println!("system: {} and {}", osp.display(), ssp.display());
     Ok(())
 }
 
 fn main() -> ExitCode {
+    // rustc runs fmu-build as the linker of the FMU binaries (see exports.rs)
+    if let Some(code) = exports::link_main() {
+        return code;
+    }
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
