@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Run every check: formatting, lints, the Rust tests, the Python tests against the built FMUs,
-# the paper figures on a short horizon, and the robustness checks (valgrind, RSS, short fuzz runs).
+# the Windows binary under wine, the paper figures on a short horizon, and the robustness checks
+# (valgrind, RSS, short fuzz runs).
 # Run scripts/setup.sh first (system packages, cargo-fuzz); the FMUs and the venv are brought up
 # to date here too.
 set -euo pipefail
@@ -17,6 +18,8 @@ cargo test --workspace --release
 echo "== pytest"
 ./scripts/venv.sh
 .venv/bin/python -m pytest tests/python -q
+echo "== win64 binary under wine: life cycle, scenario and state bit for bit against linux64, misuse"
+./scripts/platforms/wine-tests.sh
 echo "== paper figures on a short horizon"
 figs=$(mktemp -d)
 .venv/bin/python examples/paper_figures.py --stop-time 0.2 --out "$figs"

@@ -268,15 +268,7 @@ fn package_variant(
         let file_name = format!("{id}.{}", binary.os().extension());
         let mut thin = Vec::new();
         for target in binary.targets {
-            thin.push(toolchain.build(
-                root,
-                &work,
-                fmu.crate_name,
-                target,
-                version.features,
-                version.exports,
-                &file_name,
-            )?);
+            thin.push(toolchain.build(root, &work, fmu.crate_name, target, version, &file_name)?);
         }
         let merged = work.join(binary.dir).join(&file_name);
         std::fs::create_dir_all(work.join(binary.dir))

@@ -383,19 +383,19 @@ impl Toolchain {
         Ok((sdk, include))
     }
 
-    /// Builds the cdylib of `crate_name` for `target` with `features`, linked so that it exports
-    /// exactly `functions`, and returns the path of the built library. `install_name` is the
-    /// Mach-O install name's file part.
+    /// Builds the cdylib of `crate_name` for `target` with the features of `version`, linked so
+    /// that it exports exactly the version's functions, and returns the path of the built
+    /// library. `install_name` is the Mach-O install name's file part.
     pub fn build(
         &self,
         root: &Path,
         work: &Path,
         crate_name: &str,
         target: &Target,
-        features: &[&str],
-        functions: &[&str],
+        version: &FmiVersion,
         install_name: &str,
     ) -> Result<PathBuf> {
+        let (features, functions) = (version.features, version.exports);
         if let Some(m) = self.missing(target.os) {
             return Err(format!("cannot build for {}: {m}", target.triple));
         }
