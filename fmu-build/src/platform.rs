@@ -443,6 +443,8 @@ impl Toolchain {
                 cmd.env(exports::LINKER_ENV, "cc");
             }
             Os::Windows => {
+                // the COFF symbol table is half the DLL and of no use to an importer
+                cmd.arg("-Cstrip=symbols");
                 cmd.env(exports::LINKER_ENV, "x86_64-w64-mingw32-gcc");
                 cmd.env(&bindgen_key, &clang_include);
             }
