@@ -477,4 +477,68 @@ Load command 15
         .unwrap_err();
         assert!(e.contains("callback_log"), "{e}");
     }
+
+    /// Builds a shared library of two C functions with `compiler` and returns it.
+    fn c_library(compiler: &str, name: &str, flags: &[&str]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("fmu-build-exports-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let src = dir.join(format!("{name}.c"));
+        std::fs::write(
+            &src,
+            "int fmi2DoStep(void) { return 0; }\nint fmi2GetReal(void) { return 1; }\nint helper(void) { return 2; }\n",
+        )
+        .unwrap();
+        let lib = dir.join(name);
+        let status = Command::new(compiler)
+            .args(["-shared", "-o"])
+            .arg(&lib)
+            .arg(&src)
+            .args(flags)
+            .status()
+            .unwrap_or_else(|e| panic!("{compiler}: {e} (./scripts/setup.sh installs it)"));
+        assert!(status.success(), "{compiler} failed");
+        lib
+    }
+
+    fn tools() -> Tools {
+        Tools {
+            nm: PathBuf::from("nm"),
+            pe_objdump: Some(PathBuf::from("x86_64-w64-mingw32-objdump")),
+            llvm_nm: None,
+            llvm_objdump: None,
+            llvm_lipo: None,
+        }
+    }
+
+    #[test]
+    fn elf_check_rejects_an_extra_export_and_accepts_the_version_script() {
+        let open = c_library("cc", "open.so", &["-fPIC"]);
+        let e =
+            check_binary(&tools(), &open, "", &[crate::platform::X86_64_LINUX], &F).unwrap_err();
+        assert!(e.contains("helper"), "{e}");
+        let dir = open.parent().unwrap();
+        let script = dir.join("exports.map");
+        std::fs::write(&script, export_file(Os::Linux, &F)).unwrap();
+        let arg = format!("-Wl,--version-script={}", script.display());
+        let closed = c_library("cc", "closed.so", &["-fPIC", &arg]);
+        check_binary(&tools(), &closed, "", &[crate::platform::X86_64_LINUX], &F).unwrap();
+    }
+
+    #[test]
+    fn pe_check_rejects_an_extra_export_and_accepts_the_def_file() {
+        let gcc = "x86_64-w64-mingw32-gcc";
+        if Command::new(gcc).arg("--version").output().is_err() {
+            eprintln!("SKIP: {gcc} not installed (./scripts/setup.sh installs it)");
+            return;
+        }
+        let open = c_library(gcc, "open.dll", &[]);
+        let t = [crate::platform::X86_64_WINDOWS];
+        let e = check_binary(&tools(), &open, "", &t, &F).unwrap_err();
+        assert!(e.contains("helper"), "{e}");
+        let dir = open.parent().unwrap();
+        let def = dir.join("exports.def");
+        std::fs::write(&def, export_file(Os::Windows, &F)).unwrap();
+        let closed = c_library(gcc, "closed.dll", &[def.to_str().unwrap()]);
+        check_binary(&tools(), &closed, "", &t, &F).unwrap();
+    }
 }
