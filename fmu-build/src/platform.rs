@@ -449,7 +449,10 @@ impl Toolchain {
                 cmd.env(&bindgen_key, &clang_include);
             }
             Os::Darwin => {
-                let (sdk, darwin_include) = self.macos_sdk(&work.join("sdk"))?;
+                // one SDK for every crate: its path is in fmi-sys' build-script environment
+                // (SDKROOT, BINDGEN_EXTRA_CLANG_ARGS_*), and a new path would rebuild fmi-sys
+                let sdk_dir = crate::target_dir(root).join("fmu-build").join("macos-sdk");
+                let (sdk, darwin_include) = self.macos_sdk(&sdk_dir)?;
                 cmd.arg("-Clinker-flavor=ld64.lld")
                     .arg("-Clink-arg=-install_name")
                     .arg(format!("-Clink-arg=@rpath/{install_name}"));
