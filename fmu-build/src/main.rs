@@ -28,7 +28,7 @@ mod platform;
 mod system;
 
 use fmi_layer::{check_table, documentation_html, guid, model_description_xml, Model};
-use platform::{FmiVersion, Os, Toolchain, FMI2};
+use platform::{FmiVersion, Os, Toolchain, FMI2, FMI3};
 
 /// The description files of one FMI version of an FMU.
 struct Variant {
@@ -67,12 +67,20 @@ impl Fmu {
             model_identifier: identifier::<M>,
             check: check_table::<M>,
             committed_xml,
-            variants: vec![Variant {
-                version: &FMI2,
-                xml: model_description_xml::<M>,
-                docs: documentation_html::<M>,
-                guid: guid::<M>,
-            }],
+            variants: vec![
+                Variant {
+                    version: &FMI2,
+                    xml: model_description_xml::<M>,
+                    docs: documentation_html::<M>,
+                    guid: guid::<M>,
+                },
+                Variant {
+                    version: &FMI3,
+                    xml: fmi_layer::fmi3::model_description_xml::<M>,
+                    docs: fmi_layer::docs::documentation_html_fmi3::<M>,
+                    guid: guid::<M>,
+                },
+            ],
         }
     }
 }

@@ -126,7 +126,7 @@ pub struct FmiVersion {
 pub const FMI2: FmiVersion = FmiVersion {
     version: "2.0",
     features: &[],
-    exports: &fmi_layer::EXPORTED_FUNCTIONS,
+    exports: &fmi_layer::fmi2::EXPORTED_FUNCTIONS,
     archive_dir: "",
     binaries: &[
         Binary {
@@ -144,14 +144,11 @@ pub const FMI2: FmiVersion = FmiVersion {
     ],
 };
 
-/// FMI 3.0: platform tuples of the FMI 3.0 standard, section 2.5.1.4. The export list is
-/// `fmi_layer::fmi3::EXPORTED_FUNCTIONS` once the layer has it; until then no FMU has a variant
-/// of this version (`Fmu::of` in `main.rs`).
-#[cfg_attr(not(test), allow(dead_code))]
+/// FMI 3.0: platform tuples of the FMI 3.0 standard, section 2.5.1.4.
 pub const FMI3: FmiVersion = FmiVersion {
     version: "3.0",
     features: &["fmi3"],
-    exports: &[], // fmi_layer::fmi3::EXPORTED_FUNCTIONS
+    exports: &fmi_layer::fmi3::EXPORTED_FUNCTIONS,
     archive_dir: "fmi3",
     binaries: &[
         Binary {
@@ -579,7 +576,8 @@ mod tests {
                 assert!(b.targets.iter().all(|t| t.os == b.os()), "{}", b.dir);
             }
         }
-        assert_eq!(FMI2.exports.len(), 34);
+        assert!(FMI2.exports.iter().all(|f| f.starts_with("fmi2")));
+        assert!(FMI3.exports.iter().all(|f| f.starts_with("fmi3")));
     }
 
     #[test]

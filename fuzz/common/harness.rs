@@ -9,7 +9,7 @@
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
-pub use fmi_layer::abi::sys;
+pub use fmi_layer::fmi2::abi::sys;
 use sys::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
@@ -142,9 +142,12 @@ api! {
     get_string_status = fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status;
 }
 
-/// The GUID the importer must pass (the one in modelDescription.xml).
+/// The GUID the importer must pass (the one in modelDescription.xml). Hashed from the
+/// variable table once per process: it was a quarter of a fuzz execution's instructions.
 pub fn guid() -> CString {
-    CString::new(fmi_layer::guid::<gearbox::fmi2::GearboxFmu>()).unwrap()
+    static GUID: std::sync::OnceLock<CString> = std::sync::OnceLock::new();
+    GUID.get_or_init(|| CString::new(fmi_layer::guid::<gearbox::fmi2::GearboxFmu>()).unwrap())
+        .clone()
 }
 
 // ---- the recording logger ----------------------------------------------------------------
@@ -298,6 +301,11 @@ impl Fmu {
     }
 
     pub fn with_api(api: Api, name: &str, logging_on: bool) -> Fmu {
+        Fmu::with_type(api, name, logging_on, sys::fmi2Type_fmi2CoSimulation)
+    }
+
+    /// An instance of interface `ty` (fmi2CoSimulation or fmi2ModelExchange).
+    pub fn with_type(api: Api, name: &str, logging_on: bool, ty: sys::fmi2Type) -> Fmu {
         let rec = Recorder::new();
         let cb = rec.callbacks();
         let cname = CString::new(name).unwrap();
@@ -306,7 +314,7 @@ impl Fmu {
         let c = unsafe {
             (api.instantiate)(
                 cname.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
+                ty,
                 guid.as_ptr(),
                 c"file:///nonexistent".as_ptr(),
                 &cb,
