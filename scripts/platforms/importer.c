@@ -164,7 +164,7 @@ static void scenario(void) {
 static void lifecycle(void) {
     CHECK(strcmp(api_fmi2GetVersion(), "2.0") == 0);
     CHECK(strcmp(api_fmi2GetTypesPlatform(), "default") == 0);
-    CHECK(api_fmi2Instantiate("x", fmi2ModelExchange, guid, "", &callbacks, fmi2False, fmi2False) == NULL);
+    CHECK(api_fmi2Instantiate("x", (fmi2Type)7, guid, "", &callbacks, fmi2False, fmi2False) == NULL);
     CHECK(api_fmi2Instantiate("x", fmi2CoSimulation, "{wrong}", "", &callbacks, fmi2False, fmi2False) == NULL);
     CHECK(api_fmi2Instantiate("x", fmi2CoSimulation, guid, "", NULL, fmi2False, fmi2False) == NULL);
     for (int round = 0; round < 3; round++) {
@@ -275,7 +275,7 @@ static void misuse(void) {
     const fmi2ValueReference model = VR_MODEL;
     const fmi2Integer three = 3;
     CHECK(api_fmi2SetInteger(c, &model, 1, &three) == fmi2Error); /* fixed after initialization */
-    CHECK(api_fmi2GetDirectionalDerivative(c, OUTPUTS, 1, INPUTS, 1, y, y) == fmi2Error);
+    CHECK(api_fmi2GetDirectionalDerivative(c, &unknown, 1, INPUTS, 1, y, y) == fmi2Error);
     CHECK(api_fmi2GetFMUstate(c, NULL) == fmi2Error);
     CHECK(api_fmi2SetFMUstate(c, NULL) == fmi2Error);
     CHECK(api_fmi2DeSerializeFMUstate(c, NULL, 10, NULL) == fmi2Error);
