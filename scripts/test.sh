@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Run every check: formatting, lints, the Rust tests, the Python tests against the built FMUs,
-# the paper figures on a short horizon, and the robustness checks (valgrind, RSS, short fuzz runs).
+# the Windows binary under wine, the paper figures on a short horizon, and the robustness checks
+# (valgrind, RSS, short fuzz runs).
 # Run scripts/setup.sh first (system packages, cargo-fuzz); the FMUs and the venv are brought up
 # to date here too.
 set -euo pipefail
@@ -22,6 +23,8 @@ echo "== python/ (study package): ruff format, ruff check, pytest"
 .venv/bin/ruff format --check python
 .venv/bin/ruff check python
 .venv/bin/python -m pytest python/tests -q
+echo "== win64 binary under wine: life cycle, scenario and state bit for bit against linux64, misuse"
+./scripts/platforms/wine-tests.sh
 echo "== paper figures on a short horizon"
 figs=$(mktemp -d)
 .venv/bin/python examples/paper_figures.py --stop-time 0.2 --out "$figs"
