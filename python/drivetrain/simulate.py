@@ -53,8 +53,14 @@ def start_values(case, osp_file: pathlib.Path) -> dict[str, object]:
     """Parameters of a case: the system file's defaults, the start speed, then the variant."""
     system = case.settings["system"]
     values = _osp_initial_values(osp_file)
-    omega0 = system["start_tip_speed_ratio"] * case.wind_speed / system["rotor_radius"]
-    values[system["start_speed_parameter"]] = omega0
+    schedule = system.get("start_schedule") or ()
+    if schedule:
+        v, omega, pitch = (np.array(col, dtype=float) for col in zip(*schedule, strict=True))
+        values[system["start_speed_parameter"]] = float(np.interp(case.wind_speed, v, omega))
+        values[system["start_pitch_parameter"]] = float(np.interp(case.wind_speed, v, pitch))
+    else:
+        omega0 = system["start_tip_speed_ratio"] * case.wind_speed / system["rotor_radius"]
+        values[system["start_speed_parameter"]] = omega0
     values.update(case.parameter_dict())
     return values
 
@@ -150,9 +156,9 @@ def simulate_libcosim(directory, osp_file, values, v_steps, h, channels, extra):
             ex.integer_initial_value(i, r, value)
         else:
             ex.real_initial_value(i, r, float(value))
-    wind_path = extra["wind_input"]
-    wi, wr = ref(wind_path)
-    ex.real_initial_value(wi, wr, float(v_steps[0]))
+    winds = [ref(path.strip()) for path in extra["wind_input"].split(",")]
+    for wi, wr in winds:
+        ex.real_initial_value(wi, wr, float(v_steps[0]))
     manip = CosimManipulator.create_override()
     obs = CosimObserver.create_last_value()
     ex.add_manipulator(manip)
@@ -166,7 +172,8 @@ def simulate_libcosim(directory, osp_file, values, v_steps, h, channels, extra):
     n = len(v_steps)
     record = {c: np.empty(n) for c in channels}
     for k in range(n):
-        manip.slave_real_values(wi, [wr], [float(v_steps[k])])
+        for wi, wr in winds:
+            manip.slave_real_values(wi, [wr], [float(v_steps[k])])
         if not ex.step():
             from libcosimpy._internal import get_last_error_message
 

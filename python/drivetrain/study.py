@@ -319,6 +319,8 @@ def parse_study(text: str, fmu_dir=None, origin: str = "<study>") -> Study:
     for f in dataclasses.fields(SystemSpec):
         if f.name == "name" or f.name not in s.data:
             continue
+        if f.name == "start_schedule":
+            raise StudyError("system.start_schedule: is the system's own, it cannot be overridden")
         value = s.get(f.name)
         if isinstance(getattr(base, f.name), str):
             if not isinstance(value, str) or not value:

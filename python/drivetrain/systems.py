@@ -38,7 +38,9 @@ class SystemSpec:
     ssp: str
     """SSP archive, relative to the FMU directory (fmpy's SSP master)."""
     wind_input: str
-    """``component.variable`` set to the hub-height wind speed each step (m/s), libcosim."""
+    """``component.variable`` set to the hub-height wind speed each step (m/s), libcosim; several
+    separated by commas where more than one component takes the wind (the rotor and a
+    controller that measures it)."""
     ssp_wind_input: str
     """Name of the SSP system input connector fed with the wind, fmpy."""
     parameter_component: str
@@ -49,13 +51,32 @@ class SystemSpec:
     """Tip-speed ratio of the initial rotor speed omega_0 = tsr V / R (1)."""
     rotor_radius: float
     """Rotor radius R for the initial speed (m)."""
+    start_pitch_parameter: str = ""
+    """``component.variable`` of the initial blade pitch (rad), set per case with a schedule."""
+    start_schedule: tuple[tuple[float, float, float], ...] = ()
+    """Steady operating points (wind m/s, rotor speed rad/s, pitch rad): when given, a case
+    starts on them at its mean wind speed instead of at ``start_tip_speed_ratio`` and fine pitch
+    (above rated wind, fine pitch at rated speed would stall or overspeed the rotor)."""
+
+
+def _rosco_schedule() -> tuple[tuple[float, float, float], ...]:
+    """ROSCO's steady operating points for this turbine, from the toolbox's tuning
+    (``controller/rosco_operating_points.csv``, written by ``controller/tune.py``)."""
+    path = pathlib.Path(__file__).resolve().parents[2] / "controller" / "rosco_operating_points.csv"
+    rows = []
+    for line in path.read_text().splitlines():
+        if line.startswith("#") or line.startswith("v,") or not line.strip():
+            continue
+        v, omega, pitch = (float(x) for x in line.split(",")[:3])
+        rows.append((v, omega, pitch))
+    return tuple(rows)
 
 
 SYSTEMS = {
     "drivetrain": SystemSpec(
         name="drivetrain",
-        osp="OspSystemStructure.xml",
-        ssp="Drivetrain.ssp",
+        osp="OspSystemStructure_OpenLoop.xml",
+        ssp="DrivetrainOpenLoop.ssp",
         wind_input="rotor.v",
         ssp_wind_input="v_wind",
         parameter_component="gearbox",
@@ -65,8 +86,24 @@ SYSTEMS = {
         start_tip_speed_ratio=6.529,
         rotor_radius=38.5,
     ),
+    "turbine": SystemSpec(
+        name="turbine",
+        osp="OspSystemStructure.xml",
+        ssp="Drivetrain.ssp",
+        wind_input="rotor.v,controller.v_wind",
+        ssp_wind_input="v_wind",
+        parameter_component="gearbox",
+        start_speed_parameter="gearbox.omega_rotor_start",
+        start_tip_speed_ratio=6.529,
+        rotor_radius=38.5,
+        # every case starts on ROSCO's own steady schedule at its mean wind speed
+        start_pitch_parameter="controller.pitch",
+        start_schedule=_rosco_schedule(),
+    ),
 }
-"""Systems known by name. ``drivetrain``: Rotor ↔ Gearbox ↔ Generator, no controller."""
+"""Systems known by name. ``drivetrain``: Rotor ↔ Gearbox ↔ Generator, no controller (the
+Generator's k·ω² law, fixed pitch: below rated wind only). ``turbine``: the same under NREL's
+ROSCO (Controller.fmu: generator torque and blade pitch), for every wind speed."""
 
 
 def default_fmu_dir() -> pathlib.Path:
@@ -191,8 +228,11 @@ def check_names(study, fmu_dir: pathlib.Path) -> None:
             raise StudyError(
                 f"output.channels[{i}]: {c} is {kind}; only Real channels are recorded"
             )
-    for key in ("wind_input", "start_speed_parameter"):
-        lookup(getattr(study.system, key), f"system.{key}")
+    for path in study.system.wind_input.split(","):
+        lookup(path.strip(), "system.wind_input")
+    lookup(study.system.start_speed_parameter, "system.start_speed_parameter")
+    if study.system.start_pitch_parameter:
+        lookup(study.system.start_pitch_parameter, "system.start_pitch_parameter")
     if isinstance(study.ldd["speed_factor"], str):
         lookup(study.ldd["speed_factor"], "ldd.speed_factor")
     for _label, params in study.variants:
