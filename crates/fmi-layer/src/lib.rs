@@ -19,10 +19,9 @@
 //! fmi_layer::export_fmi3!(my_crate::MyModel);
 //! ```
 //! `Cargo.toml` needs `crate-type = ["cdylib", "rlib"]` and a feature `fmi3 = []`. rustc exports
-//! only `#[no_mangle]` functions from a cdylib, but that includes those of dependencies (fmi-sys
-//! has one); to export exactly the FMI functions, the link passes the version script
-//! `crates/fmi-layer/fmi2.map` or `fmi3.map` ([`fmi2::VERSION_SCRIPT`], [`fmi3::VERSION_SCRIPT`]).
-//! `fmu-build` checks the exported symbols of every packaged binary.
+//! every `#[no_mangle]` function of every dependency from a cdylib (fmi-sys has one); `fmu-build`
+//! links each binary, for each platform, with an export list made from [`fmi2::EXPORTED_FUNCTIONS`]
+//! or [`fmi3::EXPORTED_FUNCTIONS`], and checks that the binary exports exactly those.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
@@ -43,6 +42,6 @@ pub mod table;
 
 pub use check::check_table;
 pub use docs::documentation_html;
-pub use fmi2::{model_description_xml, EXPORTED_FUNCTIONS, VERSION_SCRIPT};
+pub use fmi2::{model_description_xml, EXPORTED_FUNCTIONS};
 pub use guid::guid;
 pub use model::{Model, ModelError, ModelResult, Severity};

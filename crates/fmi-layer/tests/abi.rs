@@ -616,7 +616,6 @@ fn exported_symbols_are_the_fmi_functions() {
     // FMI 2.0: the common functions and those of Co-Simulation (34) and Model Exchange (10).
     assert_eq!(names.len(), 44);
     assert!(names.contains(&"fmi2GetDerivatives") && names.contains(&"fmi2DoStep"));
-    assert!(fmi_layer::VERSION_SCRIPT.contains("fmi2*"));
     assert_eq!(unsafe { CStr::from_ptr(abi::get_version()) }, c"2.0");
     assert_eq!(
         unsafe { CStr::from_ptr(abi::get_types_platform()) },

@@ -49,10 +49,6 @@ pub const EXPORTED_FUNCTIONS: [&str; 44] = [
     "fmi2GetNominalsOfContinuousStates",
 ];
 
-/// The linker version script `crates/fmi-layer/fmi2.map`: exports exactly the FMI functions
-/// and hides every other symbol. See [`crate`] for the `build.rs` line that applies it.
-pub const VERSION_SCRIPT: &str = include_str!("../../fmi2.map");
-
 /// Expands to the `#[no_mangle] extern "C"` functions of FMI 2.0 (Co-Simulation and Model
 /// Exchange) for a model
 /// type, each a one-line delegation to [`crate::fmi2::abi`], and checks every signature at compile

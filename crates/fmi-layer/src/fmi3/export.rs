@@ -82,9 +82,6 @@ pub const EXPORTED_FUNCTIONS: [&str; 75] = [
     "fmi3ActivateModelPartition",
 ];
 
-/// The linker version script `crates/fmi-layer/fmi3.map`: exports exactly the FMI 3.0 functions.
-pub const VERSION_SCRIPT: &str = include_str!("../../fmi3.map");
-
 /// Expands to the `#[no_mangle] extern "C"` functions of FMI 3.0 (Model Exchange and
 /// Co-Simulation) for a model type, each a one-line delegation to [`crate::fmi3::abi`] (or, where
 /// the C signature is the same as FMI 2.0's, to [`crate::fmi2::abi`]), and checks every signature

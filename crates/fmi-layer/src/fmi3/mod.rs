@@ -6,5 +6,5 @@ pub mod abi;
 mod export;
 pub mod xml;
 
-pub use export::{EXPORTED_FUNCTIONS, VERSION_SCRIPT};
+pub use export::EXPORTED_FUNCTIONS;
 pub use xml::model_description_xml;
