@@ -6,7 +6,8 @@
 //! version split visible:
 //! - the version-independent core: [`table`], [`model`], [`instance`] (the state machine of all
 //!   four interfaces), [`structure`], [`boundary`] (the C boundary: panics, NULL, state masks,
-//!   pointers), [`check`], [`guid`], [`docs`], [`bytes`], [`logging`];
+//!   pointers), [`check`], [`guid`], [`docs`], [`bytes`], [`logging`], and the XML elements both
+//!   versions share;
 //! - [`fmi2`]: the FMI 2.0 C functions, [`export_fmi2!`] and the FMI 2.0 `modelDescription.xml`;
 //! - [`fmi3`]: the FMI 3.0 C functions, [`export_fmi3!`] and the FMI 3.0 `modelDescription.xml`.
 //!
@@ -39,6 +40,7 @@ mod macros;
 pub mod model;
 pub mod structure;
 pub mod table;
+mod xml;
 
 pub use check::check_table;
 pub use docs::documentation_html;

@@ -3,17 +3,15 @@
 
 use serde::Serialize;
 
+use crate::xml::{self, real};
+
 use crate::guid::guid;
 use crate::instance::{causality_name, variability_name};
-use crate::logging::CATEGORIES;
 use crate::structure;
 use crate::table::{Causality, Initial, Kind, Variable};
 use crate::Model;
 
 /// Format a real for XML: the shortest representation that reads back to the same bits.
-fn real(x: f64) -> String {
-    format!("{x:?}")
-}
 
 fn initial_name(i: Initial) -> &'static str {
     match i {
@@ -49,11 +47,11 @@ struct FmiModelDescription {
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
-    unit_definitions: Option<UnitDefinitions>,
+    unit_definitions: Option<xml::UnitDefinitions>,
     #[serde(rename = "LogCategories")]
-    log_categories: LogCategories,
+    log_categories: xml::LogCategories,
     #[serde(rename = "DefaultExperiment")]
-    default_experiment: DefaultExperiment,
+    default_experiment: xml::DefaultExperiment,
     #[serde(rename = "ModelVariables")]
     model_variables: ModelVariables,
     #[serde(rename = "ModelStructure")]
@@ -104,62 +102,6 @@ struct CoSimulation {
     can_serialize_fmu_state: bool,
     #[serde(rename = "@providesDirectionalDerivative")]
     provides_directional_derivative: bool,
-}
-
-#[derive(Serialize)]
-struct UnitDefinitions {
-    #[serde(rename = "Unit")]
-    units: Vec<Unit>,
-}
-
-#[derive(Serialize)]
-struct Unit {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "BaseUnit")]
-    base_unit: BaseUnit,
-}
-
-#[derive(Serialize)]
-struct BaseUnit {
-    #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
-    kg: Option<i32>,
-    #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
-    m: Option<i32>,
-    #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
-    s: Option<i32>,
-    #[serde(rename = "@A", skip_serializing_if = "Option::is_none")]
-    a: Option<i32>,
-    #[serde(rename = "@K", skip_serializing_if = "Option::is_none")]
-    k: Option<i32>,
-    #[serde(rename = "@rad", skip_serializing_if = "Option::is_none")]
-    rad: Option<i32>,
-    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
-    factor: Option<String>,
-}
-
-#[derive(Serialize)]
-struct LogCategories {
-    #[serde(rename = "Category")]
-    categories: Vec<LogCategory>,
-}
-
-#[derive(Serialize)]
-struct LogCategory {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@description")]
-    description: &'static str,
-}
-
-#[derive(Serialize)]
-struct DefaultExperiment {
-    #[serde(rename = "@startTime")]
-    start_time: String,
-    #[serde(rename = "@stopTime")]
-    stop_time: String,
-    #[serde(rename = "@stepSize")]
-    step_size: String,
 }
 
 #[derive(Serialize)]
@@ -340,23 +282,6 @@ fn initial_unknowns<M: Model>() -> Vec<Unknown> {
 fn description<M: Model>() -> FmiModelDescription {
     let info = M::info();
     let vars = M::variables();
-    let nz = |x: i32| (x != 0).then_some(x);
-    let units: Vec<Unit> = info
-        .units
-        .iter()
-        .map(|u| Unit {
-            name: u.name,
-            base_unit: BaseUnit {
-                kg: nz(u.kg),
-                m: nz(u.m),
-                s: nz(u.s),
-                a: nz(u.a),
-                k: nz(u.k),
-                rad: nz(u.rad),
-                factor: (u.factor != 1.0).then(|| real(u.factor)),
-            },
-        })
-        .collect();
     let outs = unknowns::<M>(structure::outputs::<M>());
     let ders = unknowns::<M>(structure::derivatives::<M>());
     let inits = initial_unknowns::<M>();
@@ -393,18 +318,9 @@ fn description<M: Model>() -> FmiModelDescription {
             can_serialize_fmu_state: true,
             provides_directional_derivative: info.provides_directional_derivative,
         },
-        unit_definitions: (!units.is_empty()).then_some(UnitDefinitions { units }),
-        log_categories: LogCategories {
-            categories: CATEGORIES
-                .iter()
-                .map(|&(name, description)| LogCategory { name, description })
-                .collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start_time: real(info.default_experiment.start_time),
-            stop_time: real(info.default_experiment.stop_time),
-            step_size: real(info.default_experiment.step_size),
-        },
+        unit_definitions: xml::unit_definitions::<M>(),
+        log_categories: xml::log_categories(),
+        default_experiment: xml::default_experiment::<M>(),
         model_variables: ModelVariables {
             variables: vars.iter().map(scalar_variable::<M>).collect(),
         },
