@@ -11,8 +11,6 @@ use crate::structure;
 use crate::table::{Causality, Initial, Kind, Variable};
 use crate::Model;
 
-/// Format a real for XML: the shortest representation that reads back to the same bits.
-
 fn initial_name(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
