@@ -6,10 +6,11 @@
 # every output and output derivative, both models, both solvers) and the serialized FMU state
 # must be identical on the two platforms, byte for byte.
 #   Needs: gcc, x86_64-w64-mingw32-gcc, wine (scripts/setup.sh installs them) and the FMU.
-#   FMU=target/fmu/Gearbox.fmu scripts/platforms/wine-tests.sh
-# FMI 3.0: when target/fmu/fmi3/Gearbox.fmu exists, scripts/platforms/importer3.c (the same
-# modes through the FMI 3 API; fmi3 headers) runs against binaries/x86_64-linux and
-# binaries/x86_64-windows (the `suite` call at the end).
+#   FMU=target/fmu/Gearbox.fmu FMU3=target/fmu/fmi3/Gearbox.fmu scripts/platforms/wine-tests.sh
+# FMI 3.0: when target/fmu/fmi3/Gearbox.fmu (or $FMU3) exists, scripts/platforms/importer3.c
+# (the same modes through the FMI 3 API, compiled against fmi-sys's FMI 3 headers, plus a Model
+# Exchange run) runs against binaries/x86_64-linux and binaries/x86_64-windows (the `suite` call
+# at the end).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -18,9 +19,15 @@ mkdir -p "$out"
 for tool in gcc x86_64-w64-mingw32-gcc wine unzip; do
   command -v "$tool" >/dev/null || { echo "wine-tests: $tool missing (./scripts/setup.sh installs it)"; exit 1; }
 done
-headers=$(find "${CARGO_HOME:-$HOME/.cargo}/registry/src" -type d -path '*fmi-sys-*/fmi-standard2/headers' | head -1)
-[ -n "$headers" ] || { echo "wine-tests: fmi-sys headers not found (cargo build first)"; exit 1; }
-cflags=(-std=c11 -O1 -Wall -Wextra -Werror -I"$headers")
+# fmi_headers <2|3>: fmi-sys's copy of the standard's headers of that FMI version
+fmi_headers() {
+  local dir
+  dir=$(find "${CARGO_HOME:-$HOME/.cargo}/registry/src" -type d -path "*fmi-sys-*/fmi-standard$1/headers" | head -1)
+  [ -n "$dir" ] || { echo "wine-tests: fmi-sys FMI $1 headers not found (cargo build first)" >&2; return 1; }
+  echo "$dir"
+}
+headers2=$(fmi_headers 2)
+headers3=$(fmi_headers 3)
 
 # test-only: wine 8 has no bcryptprimitives.dll (Windows 10+ does); see docs/platforms.md
 x86_64-w64-mingw32-gcc -O1 -Wall -Werror -shared scripts/platforms/bcryptprimitives.c \
@@ -28,10 +35,12 @@ x86_64-w64-mingw32-gcc -O1 -Wall -Werror -shared scripts/platforms/bcryptprimiti
 export WINEDEBUG=-all WINEPREFIX="${WINEPREFIX:-$PWD/$out/wineprefix}" WINEDLLOVERRIDES="mscoree,mshtml="
 unset DISPLAY
 
-# suite <importer.c> <archive> <Linux platform dir> <Windows platform dir>: build the importer
-# for both platforms, run every mode against both binaries of the archive, compare.
+# suite <importer.c> <archive> <Linux platform dir> <Windows platform dir> <headers>: build the
+# importer (against that FMI version's headers) for both platforms, run every mode against both
+# binaries of the archive, compare.
 suite() {
   local src="$1" fmu="$2" linux="$3" windows="$4"
+  local cflags=(-std=c11 -O1 -Wall -Wextra -Werror -I"$5")
   local tag
   tag=$(basename "$src" .c)
   [ -f "$fmu" ] || { echo "wine-tests: $fmu missing (cargo run --release -p fmu-build)"; exit 1; }
@@ -68,13 +77,14 @@ suite() {
   done
 }
 
-suite scripts/platforms/importer.c "${FMU:-target/fmu/Gearbox.fmu}" linux64 win64
+suite scripts/platforms/importer.c "${FMU:-target/fmu/Gearbox.fmu}" linux64 win64 "$headers2"
 # FMI 3.0: the same modes through the FMI 3 API once the FMI 3 archive exists
-if [ -f target/fmu/fmi3/Gearbox.fmu ]; then
+FMU3=${FMU3:-target/fmu/fmi3/Gearbox.fmu}
+if [ -f "$FMU3" ]; then
   if [ -f scripts/platforms/importer3.c ]; then
-    suite scripts/platforms/importer3.c target/fmu/fmi3/Gearbox.fmu x86_64-linux x86_64-windows
+    suite scripts/platforms/importer3.c "$FMU3" x86_64-linux x86_64-windows "$headers3"
   else
-    echo "wine-tests: WARNING: target/fmu/fmi3/Gearbox.fmu is NOT tested under wine:" \
+    echo "wine-tests: WARNING: $FMU3 is NOT tested under wine:" \
          "scripts/platforms/importer3.c (the FMI 3 importer, same modes) does not exist yet"
   fi
 fi
