@@ -1,5 +1,6 @@
-//! FMI 3.0 conformance of `Gearbox` through the C ABI of the binary inside
-//! `target/fmu/fmi3/Gearbox.fmu` (loaded with `dlopen`, as an importer does).
+//! FMI 3.0 conformance of `Gearbox` through the C ABI of the binary inside the FMI 3.0
+//! `Gearbox.fmu` packaged for the test ([`common::archives`]), loaded with `dlopen` as an
+//! importer does.
 //!
 //! The contract is [`CONTRACT`]: one row per FMI 3.0 function that takes an instance, with the
 //! states in which the FMI 3.0 standard allows it for Model Exchange (section 3.2, the state
@@ -16,6 +17,8 @@
 //!
 //! The archive is built by `cargo run --release -p fmu-build` (scripts/test.sh does it before
 //! `cargo test`); without it these tests fail with a message saying so.
+
+mod common;
 
 #[path = "../fuzz/common/fmi3.rs"]
 mod fmi3h;
@@ -35,13 +38,7 @@ struct Loaded {
 fn loaded() -> &'static Loaded {
     static L: OnceLock<Loaded> = OnceLock::new();
     L.get_or_init(|| {
-        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/fmi3/Gearbox.fmu");
-        assert!(
-            p.is_file(),
-            "{} is missing: build it first with `cargo run --release -p fmu-build` \
-             (scripts/test.sh does this before `cargo test`)",
-            p.display()
-        );
+        let p = common::fmi3_archive();
         let dir = tempfile::Builder::new()
             .prefix("gearbox-fmi3")
             .tempdir()

@@ -1,15 +1,13 @@
-//! Importer-side test: load the built `target/fmu/Gearbox.fmu` through the `fmi` crate (an
+//! Importer-side test: load `Gearbox.fmu` through the `fmi` crate (an
 //! independent FMI 2.0 importer), run a scenario and compare every output, bit for bit, with the
 //! model core `gearbox::Drivetrain` run in-process with the same inputs.
 //!
-//! The FMU under test is packaged from the current sources by the packager itself, once per
-//! test run: `fmu-build --only gearbox` with `FMU_PLATFORMS=linux` into `target/fmu-tests/`
-//! (the host's binary only; `target/fmu/` keeps the full archives), with every check the
-//! packager makes of a distributed archive.
+//! The FMU under test is packaged from the current sources by the packager itself
+//! ([`common::archives`]).
+
+mod common;
 
 use std::path::PathBuf;
-use std::process::Command;
-use std::sync::OnceLock;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
@@ -28,34 +26,7 @@ const OUTPUT_NAMES: [&str; 7] = [
 ];
 
 fn fmu_path() -> PathBuf {
-    static BUILT: OnceLock<Result<PathBuf, String>> = OnceLock::new();
-    BUILT
-        .get_or_init(|| {
-            let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-            let target = std::env::var_os("CARGO_TARGET_DIR")
-                .map(PathBuf::from)
-                .unwrap_or_else(|| root.join("target"));
-            let out = target.join("fmu-tests");
-            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-            let status = Command::new(&cargo)
-                .current_dir(&root)
-                .args(["run", "--release", "-q", "-p", "fmu-build", "--"])
-                .args(["--only", "gearbox", "--out-dir"])
-                .arg(&out)
-                .env("FMU_PLATFORMS", "linux")
-                .status()
-                .map_err(|e| format!("cannot run {cargo}: {e}"))?;
-            if !status.success() {
-                return Err(format!(
-                    "FMU_PLATFORMS=linux cargo run --release -p fmu-build -- --only gearbox \
-                     --out-dir {} failed ({status})",
-                    out.display()
-                ));
-            }
-            Ok(out.join("Gearbox.fmu"))
-        })
-        .clone()
-        .unwrap_or_else(|e| panic!("{e}"))
+    common::fmi2_archive()
 }
 
 fn import() -> Fmi2Import {

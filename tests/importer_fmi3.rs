@@ -1,7 +1,8 @@
 //! Importer-side test of the FMI 3.0 archive: the Rust `fmi` crate (an independent FMI 3.0
-//! importer, its `fmi3` feature) imports `target/fmu/fmi3/Gearbox.fmu`, runs Co-Simulation and
-//! Model Exchange, and every result is compared bit for bit with the model core
-//! (`gearbox::Drivetrain`) run in-process with the same inputs and steps.
+//! importer, its `fmi3` feature) imports the FMI 3.0 `Gearbox.fmu` packaged for the test
+//! ([`common::archives`]), runs Co-Simulation and Model Exchange, and every result is compared
+//! bit for bit with the model core (`gearbox::Drivetrain`) run in-process with the same inputs
+//! and steps.
 //!
 //! - CS: `fmi3DoStep` against `Drivetrain::step`, outputs against `Drivetrain::output`.
 //! - ME: the test is the integrator (explicit Euler on the FMU's derivatives, with load
@@ -17,7 +18,7 @@
 //! The archive is built by `cargo run --release -p fmu-build` (scripts/test.sh does it before
 //! `cargo test`); without it these tests fail with a message saying so.
 
-use std::path::PathBuf;
+mod common;
 
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet, ModelExchange};
@@ -85,13 +86,7 @@ fn for_the_fmi_crate(xml: &str) -> (String, Vec<String>) {
 
 /// The archive unpacked and imported, and its modelDescription.xml as written.
 fn import() -> (Fmi3Import, String) {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/fmi3/Gearbox.fmu");
-    assert!(
-        p.is_file(),
-        "{} is missing: build it first with `cargo run --release -p fmu-build` \
-         (scripts/test.sh does this before `cargo test`)",
-        p.display()
-    );
+    let p = common::fmi3_archive();
     let dir = tempfile::Builder::new()
         .prefix("gearbox-fmi3-import")
         .tempdir()
