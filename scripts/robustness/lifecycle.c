@@ -63,9 +63,32 @@ int main(int argc, char **argv) {
     fmi2CallbackFunctions cb = { logger, NULL, NULL, NULL, &env_tag };
 
     /* bad instantiations: NULL, with a message */
-    CHECK(fmi2Instantiate("x", fmi2ModelExchange, guid, "", &cb, fmi2False, fmi2False) == NULL);
+    CHECK(fmi2Instantiate("x", (fmi2Type)7, guid, "", &cb, fmi2False, fmi2False) == NULL);
+    CHECK(fmi2Instantiate("x", fmi2ModelExchange, "{wrong}", "", &cb, fmi2False, fmi2False) == NULL);
     CHECK(fmi2Instantiate("x", fmi2CoSimulation, "{wrong}", "", &cb, fmi2False, fmi2False) == NULL);
     CHECK(fmi2Instantiate("x", fmi2CoSimulation, guid, "", NULL, fmi2False, fmi2False) == NULL);
+
+    /* a Model Exchange life cycle: initialize, continuous-time mode, states in, derivatives out */
+    {
+        LOAD(fmi2EnterContinuousTimeMode) LOAD(fmi2SetContinuousStates) LOAD(fmi2GetDerivatives)
+        LOAD(fmi2GetContinuousStates) LOAD(fmi2SetTime)
+        fmi2Component me = fmi2Instantiate("me", fmi2ModelExchange, guid, "", &cb, fmi2False, fmi2False);
+        CHECK(me != NULL);
+        fmi2Real x[16], dx[16];
+        CHECK(fmi2SetupExperiment(me, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK);
+        CHECK(fmi2EnterInitializationMode(me) == fmi2OK);
+        CHECK(fmi2ExitInitializationMode(me) == fmi2OK);
+        CHECK(fmi2EnterContinuousTimeMode(me) == fmi2OK);
+        CHECK(fmi2GetContinuousStates(me, x, 16) == fmi2OK);
+        x[1] = 1e-4;
+        x[8] = 1.5;
+        CHECK(fmi2SetTime(me, 0.5) == fmi2OK);
+        CHECK(fmi2SetContinuousStates(me, x, 16) == fmi2OK);
+        CHECK(fmi2GetDerivatives(me, dx, 16) == fmi2OK);
+        CHECK(dx[0] == x[8]); /* der(theta_rotor) = omega_rotor */
+        CHECK(fmi2GetDerivatives(me, dx, 15) == fmi2Error);
+        fmi2FreeInstance(me);
+    }
 
     fmi2Component c = fmi2Instantiate("gearbox", fmi2CoSimulation, guid, "file:///tmp", &cb, fmi2False, fmi2True);
     CHECK(c != NULL);
