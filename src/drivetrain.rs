@@ -153,7 +153,8 @@ const OUTPUT_NAMES: [&str; 7] = [
 /// Σ|D_rk| INPUT_LIMIT (and the same of C A, C B + D for the derivative) must be finite. Parameters
 /// valid one by one can break it (a stiffness of 1e-300 N.m/rad makes the quasi-static
 /// deflection per N.m 1e300 rad, so δ_sync overflows under any sizable torque: a fuzz finding);
-/// that is a parameter error naming the output.
+/// that is a parameter error naming the output. The same bound on every state derivative
+/// (Σ|A_ij| STATE_LIMIT + Σ|B_ik| INPUT_LIMIT) keeps Model Exchange's derivatives finite.
 fn check_output_bounds(system: &StateSpace) -> Result<(), Error> {
     let (c, d, a, b) = (&system.c, &system.d, &system.a, &system.b);
     let ca = c * a;
@@ -169,6 +170,19 @@ fn check_output_bounds(system: &StateSpace) -> Result<(), Error> {
     // δ_vib = δ − δ_sync
     bounds[Output::DeltaVib as usize] =
         bounds[Output::Delta as usize] + bounds[Output::DeltaSync as usize];
+    // The state derivatives A x + B u too (Model Exchange hands them to the importer).
+    let derivative_bound = (0..a.nrows())
+        .map(|i| row_sum(a, i) * STATE_LIMIT + row_sum(b, i) * INPUT_LIMIT)
+        .fold(0.0f64, f64::max);
+    if !(derivative_bound.is_finite() && derivative_bound < 1e300) {
+        return Err(Error::Parameter(ParameterError::new(
+            "der(x)",
+            format!("{derivative_bound:e}"),
+            format!(
+                "could overflow: for states within {STATE_LIMIT:e} and inputs within {INPUT_LIMIT:e} N.m a state derivative reaches {derivative_bound:e}; some stiffness or inertia is too extreme"
+            ),
+        )));
+    }
     for (r, bound) in bounds.iter().enumerate() {
         if !(bound.is_finite() && *bound < 1e300) {
             return Err(Error::Parameter(ParameterError::new(
@@ -307,6 +321,15 @@ impl Drivetrain {
         }
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(Error::State(format!("entry {i} = {} is not finite", x[i])));
+        }
+        // Within the range every output, output rate and state derivative is bounded for (see
+        // check_output_bounds): an importer integrating the states (Model Exchange) or a decoded
+        // FMU state cannot make them overflow.
+        if let Some(i) = x.iter().position(|v| v.abs() > STATE_LIMIT) {
+            return Err(Error::State(format!(
+                "entry {i} = {:e} is outside the model's range |x| <= {STATE_LIMIT:e}",
+                x[i]
+            )));
         }
         self.z.rows_mut(0, nx).copy_from_slice(x);
         Ok(())
