@@ -6,6 +6,7 @@
 use serde::Serialize;
 
 use crate::logging::CATEGORIES;
+use crate::table::{Causality, Initial, Variable};
 use crate::Model;
 
 /// A Real as the XML writes it: the shortest text that reads back to the same bits.
@@ -67,6 +68,18 @@ pub(crate) struct DefaultExperiment {
     pub(crate) stop_time: String,
     #[serde(rename = "@stepSize")]
     pub(crate) step_size: String,
+}
+
+/// The `initial` attribute of `v` (both schemas spell it alike; inputs carry none).
+pub(crate) fn initial_attribute(v: &Variable) -> Option<&'static str> {
+    if v.causality == Causality::Input {
+        return None;
+    }
+    v.initial.map(|i| match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    })
 }
 
 /// `<UnitDefinitions>` of `M`, `None` when it uses no units.

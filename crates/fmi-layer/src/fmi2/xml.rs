@@ -8,16 +8,8 @@ use crate::xml::{self, real};
 use crate::guid::guid;
 use crate::instance::{causality_name, variability_name};
 use crate::structure;
-use crate::table::{Causality, Initial, Kind, Variable};
+use crate::table::{Kind, Variable};
 use crate::Model;
-
-fn initial_name(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
 
 #[derive(Serialize)]
 #[serde(rename = "fmiModelDescription")]
@@ -195,11 +187,7 @@ fn scalar_variable<M: Model>(v: &Variable) -> ScalarVariable {
         description: v.description,
         causality: causality_name(v.causality),
         variability: variability_name(v.variability),
-        initial: if v.causality == Causality::Input {
-            None
-        } else {
-            v.initial.map(initial_name)
-        },
+        initial: xml::initial_attribute(v),
         real: None,
         integer: None,
         boolean: None,

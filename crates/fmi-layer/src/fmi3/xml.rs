@@ -13,7 +13,7 @@ use crate::check::effective_initial;
 use crate::guid::guid;
 use crate::instance::{causality_name, variability_name};
 use crate::structure;
-use crate::table::{Causality, Initial, Kind, Variable};
+use crate::table::{Initial, Kind, Variable};
 use crate::Model;
 
 fn list<T: ToString>(xs: &[T]) -> String {
@@ -162,14 +162,6 @@ struct Unknown {
     dependencies_kind: Option<String>,
 }
 
-fn initial_name(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
-
 fn variable<M: Model>(v: &Variable) -> ModelVariable {
     let mut a = VariableAttrs {
         name: v.name,
@@ -177,11 +169,7 @@ fn variable<M: Model>(v: &Variable) -> ModelVariable {
         description: v.description,
         causality: causality_name(v.causality),
         variability: variability_name(v.variability),
-        initial: if v.causality == Causality::Input {
-            None
-        } else {
-            v.initial.map(initial_name)
-        },
+        initial: xml::initial_attribute(v),
         unit: None,
         min: None,
         max: None,
