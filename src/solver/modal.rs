@@ -36,7 +36,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::kernel::Kernel;
-use super::trig::sin_cos;
+use super::trig::{exp_branch_free, sin_cos, sin_cos_branch_free};
 use crate::model::system::StateSpace;
 
 /// Largest deviation of `VᵀMV` from I and of `VᵀKV` from diag(ω²) (relative to ω_max²) the
@@ -54,6 +54,12 @@ pub struct ModalBasis {
     sigma: Vec<f64>,
     /// Each mode's constants.
     modes: Vec<Mode>,
+    /// The same constants side by side, for the branch-free forms over all modes at once.
+    lanes: Lanes,
+    /// The branch-free form the elastic modes take ([`Route::Undamped`] when every elastic mode
+    /// is undamped, else [`Route::Damped`]); a mode whose own route differs at some h is stepped
+    /// by its own route after the side-by-side pass.
+    route: Route,
     /// V (n × n, column-major): q = V η; column 0 is e_0/√M_00.
     v: Vec<f64>,
     /// W = Vᵀ M (n × n, column-major): η = W q; W_i0 = 0 exactly for i ≥ 1.
@@ -62,6 +68,55 @@ pub struct ModalBasis {
     p: Vec<f64>,
     /// The compiled copy of the loops that runs.
     kernel: Kernel,
+}
+
+/// Mode constants as structure of arrays (n each; the series n per coefficient, coefficient
+/// k of mode i at `k n + i`).
+#[derive(Debug, Clone, PartialEq, Default)]
+struct Lanes {
+    omega: Vec<f64>,
+    sigma: Vec<f64>,
+    nu: Vec<f64>,
+    inv_nu: Vec<f64>,
+    w2: Vec<f64>,
+    inv_w2: Vec<f64>,
+    rate: Vec<f64>,
+    series0: Vec<f64>,
+    series1: Vec<f64>,
+    /// Steps h [s] below this give mode i the branch-free form of the basis's route; −∞ for a
+    /// mode of another route (the rigid mode; a critically or over-damped one).
+    h_on_route: Vec<f64>,
+}
+
+impl Lanes {
+    fn new(modes: &[Mode], route: Route) -> Self {
+        let n = modes.len();
+        let mut l = Lanes::default();
+        for m in modes {
+            let c = m.lane();
+            l.omega.push(c.omega);
+            l.sigma.push(c.sigma);
+            l.nu.push(c.nu);
+            l.inv_nu.push(c.inv_nu);
+            l.w2.push(c.w2);
+            l.inv_w2.push(c.inv_w2);
+            l.rate.push(c.rate);
+            l.h_on_route.push(if m.branch_free_route() == route {
+                m.h_branch_free
+            } else {
+                f64::NEG_INFINITY
+            });
+        }
+        l.series0 = vec![0.0; POLY_TERMS * n];
+        l.series1 = vec![0.0; POLY_TERMS * n];
+        for (i, m) in modes.iter().enumerate() {
+            for k in 0..POLY_TERMS {
+                l.series0[k * n + i] = m.series[0][k];
+                l.series1[k * n + i] = m.series[1][k];
+            }
+        }
+        l
+    }
 }
 
 /// The closed-form step of one mode for one step size h.
@@ -106,6 +161,16 @@ impl ModeStep {
         Mode::new(omega, sigma).step(h)
     }
 
+    /// From the eight terms in the order Φ11, Φ12, Φ21, Φ22, γ₀η, γ₀η', γ₁η, γ₁η'.
+    #[inline(always)]
+    fn from_terms(t: [f64; 8]) -> Self {
+        Self {
+            phi: [t[0], t[1], t[2], t[3]],
+            hold0: [t[4], t[5]],
+            hold1: [t[6], t[7]],
+        }
+    }
+
     /// η'' = f: Φ = [[1, h], [0, 1]], γ₀ = [h²/2, h], γ₁ = [h³/6, h²/2].
     fn double_integrator(h: f64) -> Self {
         let h2 = h * h / 2.0;
@@ -126,6 +191,13 @@ pub struct Mode {
     w2: f64,
     inv_w2: f64,
     kind: Kind,
+    /// Under-damped: |λ| = ω + 2σ [1/s] and the hold terms' series coefficients in u = |λ| h
+    /// (see [`hold_series_coefficients`]); zero otherwise.
+    rate: f64,
+    series: [[f64; POLY_TERMS]; 2],
+    /// Steps h [s] below this take the branch-free forms (half angle ν h/2 below
+    /// [`BRANCH_FREE_BELOW`]); −∞ for the modes they do not cover.
+    h_branch_free: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -173,18 +245,84 @@ impl Mode {
                 split: sigma >= SPLIT_ZETA * omega,
             }
         };
+        let (rate, series) = match kind {
+            Kind::Under { .. } => (omega + 2.0 * sigma, hold_series_coefficients(omega, sigma)),
+            _ => (0.0, [[0.0; POLY_TERMS]; 2]),
+        };
+        let h_branch_free = match kind {
+            Kind::Undamped { .. } => BRANCH_FREE_BELOW / (0.5 * omega),
+            Kind::Under { nu, .. } => BRANCH_FREE_BELOW / (0.5 * nu),
+            _ => f64::NEG_INFINITY,
+        };
         Self {
             omega,
             sigma,
             w2,
             inv_w2: if omega == 0.0 { 0.0 } else { 1.0 / w2 },
             kind,
+            rate,
+            series,
+            h_branch_free,
+        }
+    }
+
+    /// Which evaluation a step of `h` [s] takes: the branch-free forms (the same arithmetic
+    /// whether one mode is stepped or all of them side by side) for an undamped or under-damped
+    /// mode whose half angle is within the branch-free reduction's range, else the scalar forms.
+    #[inline(always)]
+    fn route(&self, h: f64) -> Route {
+        if h < self.h_branch_free {
+            self.branch_free_route()
+        } else {
+            Route::Scalar
+        }
+    }
+
+    /// The branch-free form of this kind of mode ([`Route::Scalar`] if none).
+    fn branch_free_route(&self) -> Route {
+        match self.kind {
+            Kind::Undamped { .. } => Route::Undamped,
+            Kind::Under { .. } => Route::Damped,
+            _ => Route::Scalar,
+        }
+    }
+
+    /// The constants [`undamped_lane`] and [`damped_lane`] read.
+    fn lane(&self) -> Lane {
+        let (nu, inv_nu) = match self.kind {
+            Kind::Undamped { inv_omega } => (self.omega, inv_omega),
+            Kind::Under { nu, inv_nu } => (nu, inv_nu),
+            _ => (0.0, 0.0),
+        };
+        Lane {
+            omega: self.omega,
+            sigma: self.sigma,
+            nu,
+            inv_nu,
+            w2: self.w2,
+            inv_w2: self.inv_w2,
+            rate: self.rate,
         }
     }
 
     /// The exact step over `h` [s] (see [`ModeStep::new`]).
     #[inline(always)]
     pub fn step(&self, h: f64) -> ModeStep {
+        match self.route(h) {
+            Route::Undamped => ModeStep::from_terms(undamped_lane(&self.lane(), h)),
+            Route::Damped => ModeStep::from_terms(damped_lane(
+                &self.lane(),
+                h,
+                |k| self.series[0][k],
+                |k| self.series[1][k],
+            )),
+            Route::Scalar => self.step_scalar(h),
+        }
+    }
+
+    /// The step by the scalar forms, for the cases the branch-free ones do not cover: the
+    /// rigid mode, critically and over-damped modes, half angles beyond 1.6e6 rad.
+    fn step_scalar(&self, h: f64) -> ModeStep {
         let (omega, sigma, w2, inv_w2) = (self.omega, self.sigma, self.w2, self.inv_w2);
         let (e, s) = match self.kind {
             Kind::Rigid => return ModeStep::double_integrator(h),
@@ -240,6 +378,135 @@ impl Mode {
             hold1: [g1, g0],
         }
     }
+}
+
+/// How a mode's step of a given h is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Route {
+    /// [`undamped_lane`].
+    Undamped,
+    /// [`damped_lane`].
+    Damped,
+    /// [`Mode::step_scalar`].
+    Scalar,
+}
+
+/// Half angles ν h / 2 [rad] below which the branch-free forms apply: 1.6e6, 3 % inside the
+/// range of [`sin_cos_branch_free`] (2²⁰ π/2 = 1 647 099.3), so that the rounding of the
+/// threshold h never takes a step beyond it.
+const BRANCH_FREE_BELOW: f64 = 1.6e6;
+
+/// The constants of one mode the branch-free forms read (ν = ω, 1/ν = 1/ω undamped).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lane {
+    omega: f64,
+    sigma: f64,
+    nu: f64,
+    inv_nu: f64,
+    w2: f64,
+    inv_w2: f64,
+    rate: f64,
+}
+
+/// Taylor terms of the hold series in u = |λ| h ≤ 0.5 (k = 1 … 15): the first left out is below
+/// 16 · 0.5¹⁵/17! < 2e-18 of the first kept.
+const POLY_TERMS: usize = 15;
+
+/// The hold terms' series in u = |λ| h, |λ| = ω + 2σ: with S(t) = Σ_k s_k t^k/k! (s_1 = 1,
+/// s_{k+2} = −2σ s_{k+1} − ω² s_k) and r_k = s_k/|λ|^{k−1} (r_1 = 1, r_2 = −a,
+/// r_{k+2} = −a r_{k+1} − b r_k, a = 2σ/|λ|, b = ω²/|λ|², |r_k| ≤ k),
+///
+/// ```text
+/// γ₀[0] = ∫₀ʰ S = h² Σ_k r_k u^{k−1}/(k+1)!,   γ₁[0] = ∫₀ʰ∫₀ᵗ S = h³ Σ_k r_k u^{k−1}/(k+2)!,
+/// ```
+///
+/// coefficients [r_k/(k+1)!, r_k/(k+2)!] for k = 1 … [`POLY_TERMS`], computed once per mode, so a
+/// step evaluates two polynomials (the sums [`hold_series`] forms term by term).
+fn hold_series_coefficients(omega: f64, sigma: f64) -> [[f64; POLY_TERMS]; 2] {
+    let rate = omega + 2.0 * sigma;
+    let a = 2.0 * sigma / rate;
+    let b = (omega / rate) * (omega / rate);
+    let mut out = [[0.0; POLY_TERMS]; 2];
+    let (mut r_prev, mut r) = (0.0, 1.0); // r_0, r_1
+    let mut fact = 2.0; // (k + 1)! for k = 1
+    for k in 0..POLY_TERMS {
+        let kk = (k + 1) as f64;
+        out[0][k] = r / fact;
+        out[1][k] = r / (fact * (kk + 2.0));
+        fact *= kk + 2.0;
+        let next = -a * r - b * r_prev;
+        r_prev = r;
+        r = next;
+    }
+    out
+}
+
+/// Φ, γ₀, γ₁ of an undamped mode (σ = 0 < ω) over h, without a branch: x = ω h and, with
+/// (s, c) = (sin, cos)(x/2), sin x = 2sc, cos x = (c − s)(c + s) and 1 − cos x = 2s² (no
+/// cancellation anywhere), Φ = [[cos x, sin(x)/ω], [−ω sin x, cos x]], γ₀ = [2s²/ω², sin(x)/ω],
+/// γ₁ = [(x − sin x)/ω³, γ₀[0]], x − sin x from its series for x < 0.5 (where it cancels).
+/// The terms in [`ModeStep::from_terms`] order.
+#[inline(always)]
+fn undamped_lane(c: &Lane, h: f64) -> [f64; 8] {
+    // Σ_{k≥1} (−1)^{k+1} x^{2k+1}/(2k+1)!, nine terms: 0.25⁸ · 6/19! < 1e-21 of the first
+    const C: [f64; 9] = [
+        1.0 / 6.0,
+        -1.0 / 120.0,
+        1.0 / 5040.0,
+        -1.0 / 362_880.0,
+        1.0 / 39_916_800.0,
+        -1.0 / 6_227_020_800.0,
+        1.0 / 1_307_674_368_000.0,
+        -1.0 / 355_687_428_096_000.0,
+        1.0 / 121_645_100_408_832_000.0,
+    ];
+    let x = c.omega * h;
+    let (sn, cs) = sin_cos_branch_free(0.5 * x);
+    let sin_x = 2.0 * sn * cs;
+    let cos_x = (cs - sn) * (cs + sn);
+    let sv = sin_x * c.inv_nu;
+    let g0 = 2.0 * sn * sn * c.inv_w2;
+    let z = x * x;
+    let mut p = C[8];
+    for &ck in C[..8].iter().rev() {
+        p = ck + z * p;
+    }
+    let series = x * z * p;
+    let x_minus_sin = if x < 0.5 { series } else { x - sin_x };
+    let g1 = x_minus_sin * c.inv_nu * c.inv_w2;
+    [cos_x, sv, -c.omega * sin_x, cos_x, g0, sv, g1, g0]
+}
+
+/// Φ, γ₀, γ₁ of an under-damped mode (0 < σ < ω) over h, without a branch: x = ν h, the half
+/// angle's (s, c) as in [`undamped_lane`], E = e^{−σh} cos x, S = e^{−σh} sin(x)/ν,
+/// Φ = [[E + σS, S], [−ω² S, E − σS]], and the hold terms from the closed forms
+/// γ₀[0] = (1 − Φ11)/ω², γ₁[0] = (h − S − 2σ γ₀[0])/ω² or, for u = (ω + 2σ) h ≤ 0.5, where those
+/// cancel, from the series of [`hold_series_coefficients`] (`a(k)`, `b(k)`: its two rows). Both
+/// are formed and one chosen, so that every mode runs the same instructions.
+#[inline(always)]
+fn damped_lane(c: &Lane, h: f64, a: impl Fn(usize) -> f64, b: impl Fn(usize) -> f64) -> [f64; 8] {
+    let x = c.nu * h;
+    let (sn, cs) = sin_cos_branch_free(0.5 * x);
+    let decay = exp_branch_free(-c.sigma * h);
+    let sin_x = 2.0 * sn * cs;
+    let cos_x = (cs - sn) * (cs + sn);
+    let e = decay * cos_x;
+    let s = decay * sin_x * c.inv_nu;
+    let phi11 = e + c.sigma * s;
+    let phi22 = e - c.sigma * s;
+    let u = c.rate * h;
+    let (mut p0, mut p1) = (a(POLY_TERMS - 1), b(POLY_TERMS - 1));
+    for k in (0..POLY_TERMS - 1).rev() {
+        p0 = a(k) + u * p0;
+        p1 = b(k) + u * p1;
+    }
+    let hh = h * h;
+    let g0_closed = (1.0 - phi11) * c.inv_w2;
+    let g1_closed = (h - s - 2.0 * c.sigma * g0_closed) * c.inv_w2;
+    let series = u <= SERIES_BELOW;
+    let g0 = if series { hh * p0 } else { g0_closed };
+    let g1 = if series { hh * h * p1 } else { g1_closed };
+    [phi11, s, -c.w2 * s, phi22, g0, s, g1, g0]
 }
 
 /// The undamped mode over h, x = ω h: with (s, c) = (sin, cos)(x/2), sin x = 2sc and
@@ -426,15 +693,25 @@ impl ModalBasis {
         if !(ok && finite) {
             return None;
         }
-        let modes = omega
+        let modes: Vec<Mode> = omega
             .iter()
             .zip(&sigma)
             .map(|(&w, &s)| Mode::new(w, s))
             .collect();
+        let all_undamped = modes[1..]
+            .iter()
+            .all(|m| matches!(m.kind, Kind::Undamped { .. }));
+        let route = if all_undamped {
+            Route::Undamped
+        } else {
+            Route::Damped
+        };
         Some(Self {
             n,
             omega,
             sigma,
+            lanes: Lanes::new(&modes, route),
+            route,
             modes,
             v: vm.as_slice().to_vec(),
             w: wm.as_slice().to_vec(),
@@ -476,17 +753,12 @@ impl ModalBasis {
     }
 
     /// Fill `coef` (8n entries, structure of arrays: Φ11, Φ12, Φ21, Φ22, γ₀η, γ₀η', γ₁η, γ₁η',
-    /// n each) for step `h`.
+    /// n each) for step `h`, on the basis's kernel.
     fn discretise_into(&self, h: f64, coef: &mut [f64]) {
-        let n = self.n;
-        let mut cols = coef[..8 * n].chunks_exact_mut(n);
-        let mut next = || cols.next().expect("8 columns of n");
-        let (c11, c12, c21, c22) = (next(), next(), next(), next());
-        let (g0q, g0v, g1q, g1v) = (next(), next(), next(), next());
-        for (i, mode) in self.modes.iter().enumerate().take(n) {
-            let m = mode.step(h);
-            (c11[i], c12[i], c21[i], c22[i]) = (m.phi[0], m.phi[1], m.phi[2], m.phi[3]);
-            (g0q[i], g0v[i], g1q[i], g1v[i]) = (m.hold0[0], m.hold0[1], m.hold1[0], m.hold1[1]);
+        match self.n {
+            8 => self.kernel.run(|| discretise_fixed::<8>(self, h, coef)),
+            2 => self.kernel.run(|| discretise_fixed::<2>(self, h, coef)),
+            _ => discretise_any(self, h, coef),
         }
     }
 
@@ -524,6 +796,85 @@ impl ModalStep {
             hold0: [c(4), c(5)],
             hold1: [c(6), c(7)],
         }
+    }
+}
+
+/// The coefficients of all N modes for step `h`: the branch-free form of the basis's route for
+/// every mode side by side (one loop of fixed length, which the compiler runs two or four modes
+/// per instruction), then each mode whose own route differs at this h (the rigid mode, a
+/// critically or over-damped one, a huge angle) overwritten by [`Mode::step`]. Every mode gets
+/// the bits [`Mode::step`] gives it alone.
+#[inline(always)]
+fn discretise_fixed<const N: usize>(basis: &ModalBasis, h: f64, coef: &mut [f64]) {
+    let l = &basis.lanes;
+    let arr = |v: &[f64]| -> [f64; N] { v[..N].try_into().expect("N modes") };
+    let (omega, sigma, nu, inv_nu) = (arr(&l.omega), arr(&l.sigma), arr(&l.nu), arr(&l.inv_nu));
+    let (w2, inv_w2, rate) = (arr(&l.w2), arr(&l.inv_w2), arr(&l.rate));
+    let lane = |i: usize| Lane {
+        omega: omega[i],
+        sigma: sigma[i],
+        nu: nu[i],
+        inv_nu: inv_nu[i],
+        w2: w2[i],
+        inv_w2: inv_w2[i],
+        rate: rate[i],
+    };
+    let mut cols = coef[..8 * N]
+        .chunks_exact_mut(N)
+        .map(|c| -> &mut [f64; N] { c.try_into().expect("8 columns of N") });
+    let terms: [&mut [f64; N]; 8] = std::array::from_fn(|_| cols.next().expect("8 columns"));
+    match basis.route {
+        Route::Undamped => {
+            for i in 0..N {
+                let t = undamped_lane(&lane(i), h);
+                for k in 0..8 {
+                    terms[k][i] = t[k];
+                }
+            }
+        }
+        _ => {
+            let series = |v: &[f64]| -> [[f64; N]; POLY_TERMS] {
+                std::array::from_fn(|k| v[k * N..(k + 1) * N].try_into().expect("N modes"))
+            };
+            let (s0, s1) = (series(&l.series0), series(&l.series1));
+            for i in 0..N {
+                let t = damped_lane(&lane(i), h, |k| s0[k][i], |k| s1[k][i]);
+                for k in 0..8 {
+                    terms[k][i] = t[k];
+                }
+            }
+        }
+    }
+    let h_on_route = arr(&l.h_on_route);
+    for i in 0..N {
+        if !(h < h_on_route[i]) {
+            let m = basis.modes[i].step(h);
+            let t = [
+                m.phi[0], m.phi[1], m.phi[2], m.phi[3], m.hold0[0], m.hold0[1], m.hold1[0],
+                m.hold1[1],
+            ];
+            for k in 0..8 {
+                terms[k][i] = t[k];
+            }
+        }
+    }
+}
+
+/// The same for any n, mode by mode.
+fn discretise_any(basis: &ModalBasis, h: f64, coef: &mut [f64]) {
+    for (i, mode) in basis.modes.iter().enumerate() {
+        write_mode(coef, basis.n, i, &mode.step(h));
+    }
+}
+
+/// Store mode `i`'s step into the structure of arrays `coef` of `n` modes.
+#[inline(always)]
+fn write_mode(coef: &mut [f64], n: usize, i: usize, m: &ModeStep) {
+    let t = [
+        m.phi[0], m.phi[1], m.phi[2], m.phi[3], m.hold0[0], m.hold0[1], m.hold1[0], m.hold1[1],
+    ];
+    for k in 0..8 {
+        coef[k * n + i] = t[k];
     }
 }
 
