@@ -86,6 +86,11 @@ struct Lanes {
     /// Steps h [s] below this give mode i the branch-free form of the basis's route; −∞ for a
     /// mode of another route (the rigid mode; a critically or over-damped one).
     h_on_route: Vec<f64>,
+    /// The smallest finite entry of `h_on_route` (−∞ if none): below it only the modes of
+    /// another route need their own step.
+    h_all_on_route: f64,
+    /// The modes of another route.
+    off_route: Vec<usize>,
 }
 
 impl Lanes {
@@ -107,6 +112,18 @@ impl Lanes {
                 f64::NEG_INFINITY
             });
         }
+        l.h_all_on_route = l
+            .h_on_route
+            .iter()
+            .copied()
+            .filter(|h| h.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        if l.h_all_on_route == f64::INFINITY {
+            l.h_all_on_route = f64::NEG_INFINITY;
+        }
+        l.off_route = (0..n)
+            .filter(|&i| l.h_on_route[i] == f64::NEG_INFINITY)
+            .collect();
         l.series0 = vec![0.0; POLY_TERMS * n];
         l.series1 = vec![0.0; POLY_TERMS * n];
         for (i, m) in modes.iter().enumerate() {
@@ -172,6 +189,7 @@ impl ModeStep {
     }
 
     /// η'' = f: Φ = [[1, h], [0, 1]], γ₀ = [h²/2, h], γ₁ = [h³/6, h²/2].
+    #[inline(always)]
     fn double_integrator(h: f64) -> Self {
         let h2 = h * h / 2.0;
         Self {
@@ -448,8 +466,9 @@ fn hold_series_coefficients(omega: f64, sigma: f64) -> [[f64; POLY_TERMS]; 2] {
 /// The terms in [`ModeStep::from_terms`] order.
 #[inline(always)]
 fn undamped_lane(c: &Lane, h: f64) -> [f64; 8] {
-    // Σ_{k≥1} (−1)^{k+1} x^{2k+1}/(2k+1)!, nine terms: 0.25⁸ · 6/19! < 1e-21 of the first
-    const C: [f64; 9] = [
+    // Σ_{k≥1} (−1)^{k+1} x^{2k+1}/(2k+1)!, seven terms for x < 0.5: the first left out is
+    // 0.25⁷ · 3!/17! < 2e-18 of the first
+    const C: [f64; 7] = [
         1.0 / 6.0,
         -1.0 / 120.0,
         1.0 / 5040.0,
@@ -457,8 +476,6 @@ fn undamped_lane(c: &Lane, h: f64) -> [f64; 8] {
         1.0 / 39_916_800.0,
         -1.0 / 6_227_020_800.0,
         1.0 / 1_307_674_368_000.0,
-        -1.0 / 355_687_428_096_000.0,
-        1.0 / 121_645_100_408_832_000.0,
     ];
     let x = c.omega * h;
     let (sn, cs) = sin_cos_branch_free(0.5 * x);
@@ -467,8 +484,8 @@ fn undamped_lane(c: &Lane, h: f64) -> [f64; 8] {
     let sv = sin_x * c.inv_nu;
     let g0 = 2.0 * sn * sn * c.inv_w2;
     let z = x * x;
-    let mut p = C[8];
-    for &ck in C[..8].iter().rev() {
+    let mut p = C[6];
+    for &ck in C[..6].iter().rev() {
         p = ck + z * p;
     }
     let series = x * z * p;
@@ -822,7 +839,7 @@ fn discretise_fixed<const N: usize>(basis: &ModalBasis, h: f64, coef: &mut [f64]
     let mut cols = coef[..8 * N]
         .chunks_exact_mut(N)
         .map(|c| -> &mut [f64; N] { c.try_into().expect("8 columns of N") });
-    let terms: [&mut [f64; N]; 8] = std::array::from_fn(|_| cols.next().expect("8 columns"));
+    let mut terms: [&mut [f64; N]; 8] = std::array::from_fn(|_| cols.next().expect("8 columns"));
     match basis.route {
         Route::Undamped => {
             for i in 0..N {
@@ -845,18 +862,34 @@ fn discretise_fixed<const N: usize>(basis: &ModalBasis, h: f64, coef: &mut [f64]
             }
         }
     }
-    let h_on_route = arr(&l.h_on_route);
-    for i in 0..N {
-        if !(h < h_on_route[i]) {
-            let m = basis.modes[i].step(h);
-            let t = [
-                m.phi[0], m.phi[1], m.phi[2], m.phi[3], m.hold0[0], m.hold0[1], m.hold1[0],
-                m.hold1[1],
-            ];
-            for k in 0..8 {
-                terms[k][i] = t[k];
+    if h < l.h_all_on_route {
+        for &i in &l.off_route {
+            own_step(basis, h, i, &mut terms);
+        }
+    } else {
+        let h_on_route = arr(&l.h_on_route);
+        for i in 0..N {
+            if !(h < h_on_route[i]) {
+                own_step(basis, h, i, &mut terms);
             }
         }
+    }
+}
+
+/// Mode i's coefficients by [`Mode::step`] into the columns `terms`.
+#[inline(always)]
+fn own_step<const N: usize>(basis: &ModalBasis, h: f64, i: usize, terms: &mut [&mut [f64; N]; 8]) {
+    let mode = &basis.modes[i];
+    let m = match mode.kind {
+        // what `Mode::step` gives the rigid mode, without the dispatch
+        Kind::Rigid => ModeStep::double_integrator(h),
+        _ => mode.step(h),
+    };
+    let t = [
+        m.phi[0], m.phi[1], m.phi[2], m.phi[3], m.hold0[0], m.hold0[1], m.hold1[0], m.hold1[1],
+    ];
+    for k in 0..8 {
+        terms[k][i] = t[k];
     }
 }
 
@@ -966,11 +999,16 @@ fn apply_any(basis: &ModalBasis, coef: &[f64], z: &[f64], out: &mut [f64]) {
     out[0] += z[0];
 }
 
-/// The modal coefficients of the few step sizes in use, most recent first: a repeated step
-/// size costs only the products, a new one n modes' scalar functions more.
+/// The modal coefficients of the few step sizes in use: a repeated step size costs only the
+/// products, a new one n modes' scalar functions more. The entries form a ring: a lookup tries
+/// the entry used last, then the others; a new step size replaces the oldest entry computed.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModalCache {
     entries: Vec<ModalStep>,
+    /// The entry returned last.
+    last: usize,
+    /// The entry the next new step size replaces, once the cache is full.
+    next: usize,
 }
 
 /// Step sizes kept in a [`ModalCache`].
@@ -981,36 +1019,42 @@ impl ModalCache {
     pub fn new() -> Self {
         Self {
             entries: Vec::with_capacity(CACHE_CAPACITY),
+            last: 0,
+            next: 0,
         }
     }
 
     /// The coefficients for step `h`, computed on first use (reusing the storage of the entry
-    /// it evicts, so a new step size does not allocate once the cache is full).
+    /// it replaces, so a new step size does not allocate once the cache is full).
     pub fn get(&mut self, basis: &ModalBasis, h: f64) -> &ModalStep {
-        if let Some(pos) = self
-            .entries
-            .iter()
-            .position(|d| d.h.to_bits() == h.to_bits())
-        {
-            if pos != 0 {
-                self.entries[..=pos].rotate_right(1);
+        let bits = h.to_bits();
+        let found = match self.entries.get(self.last) {
+            Some(e) if e.h.to_bits() == bits => Some(self.last),
+            _ => self.entries.iter().position(|e| e.h.to_bits() == bits),
+        };
+        self.last = match found {
+            Some(pos) => pos,
+            None if self.entries.len() < CACHE_CAPACITY => {
+                self.entries.push(basis.discretise(h));
+                self.entries.len() - 1
             }
-        } else {
-            if self.entries.len() == CACHE_CAPACITY {
-                self.entries.rotate_right(1);
-                let entry = &mut self.entries[0];
+            None => {
+                let pos = self.next;
+                self.next = (pos + 1) % CACHE_CAPACITY;
+                let entry = &mut self.entries[pos];
                 entry.h = h;
                 basis.discretise_into(h, &mut entry.coef);
-            } else {
-                self.entries.insert(0, basis.discretise(h));
+                pos
             }
-        }
-        &self.entries[0]
+        };
+        &self.entries[self.last]
     }
 
     /// Forget every cached step size.
     pub fn clear(&mut self) {
         self.entries.clear();
+        self.last = 0;
+        self.next = 0;
     }
 
     /// Number of cached step sizes.
