@@ -1,5 +1,6 @@
 //! Figures of the model core: ns per step for every way an importer steps (fixed h, four sizes
-//! in turn, a new h every step), on both kernels, beside a bare -O2 C 16 × 16 matrix-vector
+//! in turn, a new h every step), on both kernels, for the full model (undamped, the default,
+//! and damped, β = 2e-5 s) and the two-mass model, beside a bare -O2 C 16 × 16 matrix-vector
 //! kernel in the same run, and the time to build a model. Prints figures; asserts nothing
 //! about time. `cargo bench --bench model` (all), `cargo bench --bench model -- CASE` (one
 //! case, for `valgrind --tool=callgrind`; `MODEL_BENCH_STEPS` sets the steps per round).
@@ -127,6 +128,9 @@ fn main() {
         model: ModelKind::TwoMass,
         ..full
     };
+    // Damped: the elastic modes under-damped (ζ = 2e-4 … 0.32), the hold terms of the slow ones
+    // from their series at h ≈ 1 ms.
+    let damped = Parameters { beta: 2e-5, ..full };
     let kernels: Vec<Kernel> = [Some(Kernel::PORTABLE), Kernel::avx2()]
         .into_iter()
         .flatten()
@@ -142,12 +146,14 @@ fn main() {
         }
     }
     for k in &kernels {
-        for (model, p) in [("full", full), ("two-mass", two)] {
+        for (model, p) in [("full", full), ("two-mass", two), ("full damped", damped)] {
             let label = |what: &str| format!("{what}: {model}, {}", k.name());
             let modal = |p| sim(p, *k, ExactMethod::Modal);
+            let mut fixed = None;
             if run(&label("fixed h = 1 ms")) {
                 let ns = ns_per_step(modal(p), steps, |_| 1e-3);
                 println!("  {:<44} {ns:8.1}", label("fixed h = 1 ms"));
+                fixed = Some(ns);
             }
             if run(&label("four sizes in turn")) {
                 let ns = ns_per_step(modal(p), steps, |i| FOUR[i % 4]);
@@ -155,7 +161,14 @@ fn main() {
             }
             if run(&label("new h every step")) {
                 let ns = ns_per_step(modal(p), steps, new_h);
-                println!("  {:<44} {ns:8.1}", label("a new h every step"));
+                match fixed {
+                    Some(f) => println!(
+                        "  {:<44} {ns:8.1}  ({:.2}x fixed h)",
+                        label("a new h every step"),
+                        ns / f
+                    ),
+                    None => println!("  {:<44} {ns:8.1}", label("a new h every step")),
+                }
             }
         }
     }

@@ -70,9 +70,9 @@ pub struct ModalBasis {
     kernel: Kernel,
 }
 
-/// Mode constants as structure of arrays (n each; the series n per coefficient, coefficient
-/// k of mode i at `k n + i`).
-#[derive(Debug, Clone, PartialEq, Default)]
+/// Mode constants as structure of arrays (n each; the series coefficients one row per term,
+/// [`MAX_LANES`] wide, coefficient k of mode i at `[k][i]`, for n ≤ [`MAX_LANES`]).
+#[derive(Debug, Clone, PartialEq)]
 struct Lanes {
     omega: Vec<f64>,
     sigma: Vec<f64>,
@@ -81,8 +81,8 @@ struct Lanes {
     w2: Vec<f64>,
     inv_w2: Vec<f64>,
     rate: Vec<f64>,
-    series0: Vec<f64>,
-    series1: Vec<f64>,
+    series0: [[f64; MAX_LANES]; POLY_TERMS],
+    series1: [[f64; MAX_LANES]; POLY_TERMS],
     /// Steps h [s] below this give mode i the branch-free form of the basis's route; −∞ for a
     /// mode of another route (the rigid mode; a critically or over-damped one).
     h_on_route: Vec<f64>,
@@ -96,7 +96,20 @@ struct Lanes {
 impl Lanes {
     fn new(modes: &[Mode], route: Route) -> Self {
         let n = modes.len();
-        let mut l = Lanes::default();
+        let mut l = Lanes {
+            omega: vec![],
+            sigma: vec![],
+            nu: vec![],
+            inv_nu: vec![],
+            w2: vec![],
+            inv_w2: vec![],
+            rate: vec![],
+            series0: [[0.0; MAX_LANES]; POLY_TERMS],
+            series1: [[0.0; MAX_LANES]; POLY_TERMS],
+            h_on_route: vec![],
+            h_all_on_route: f64::NEG_INFINITY,
+            off_route: vec![],
+        };
         for m in modes {
             let c = m.lane();
             l.omega.push(c.omega);
@@ -124,12 +137,10 @@ impl Lanes {
         l.off_route = (0..n)
             .filter(|&i| l.h_on_route[i] == f64::NEG_INFINITY)
             .collect();
-        l.series0 = vec![0.0; POLY_TERMS * n];
-        l.series1 = vec![0.0; POLY_TERMS * n];
-        for (i, m) in modes.iter().enumerate() {
+        for (i, m) in modes.iter().enumerate().take(MAX_LANES) {
             for k in 0..POLY_TERMS {
-                l.series0[k * n + i] = m.series[0][k];
-                l.series1[k * n + i] = m.series[1][k];
+                l.series0[k][i] = m.series[0][k];
+                l.series1[k][i] = m.series[1][k];
             }
         }
         l
@@ -425,6 +436,9 @@ struct Lane {
     inv_w2: f64,
     rate: f64,
 }
+
+/// The most modes the side-by-side coefficients serve (the full model's 8).
+const MAX_LANES: usize = 8;
 
 /// Taylor terms of the hold series in u = |λ| h ≤ 0.5 (k = 1 … 15): the first left out is below
 /// 16 · 0.5¹⁵/17! < 2e-18 of the first kept.
@@ -850,15 +864,18 @@ fn discretise_fixed<const N: usize>(basis: &ModalBasis, h: f64, coef: &mut [f64]
             }
         }
         _ => {
-            let series = |v: &[f64]| -> [[f64; N]; POLY_TERMS] {
-                std::array::from_fn(|k| v[k * N..(k + 1) * N].try_into().expect("N modes"))
-            };
-            let (s0, s1) = (series(&l.series0), series(&l.series1));
+            // Written to a local table first (which nothing can alias, so that this longer loop
+            // vectorises too), then copied.
+            let (s0, s1) = (&l.series0, &l.series1);
+            let mut local = [[0.0; N]; 8];
             for i in 0..N {
                 let t = damped_lane(&lane(i), h, |k| s0[k][i], |k| s1[k][i]);
                 for k in 0..8 {
-                    terms[k][i] = t[k];
+                    local[k][i] = t[k];
                 }
+            }
+            for (col, t) in terms.iter_mut().zip(&local) {
+                **col = *t;
             }
         }
     }
