@@ -37,10 +37,15 @@ fn each_mode_matches_a_50_digit_exponential_of_its_augmented_system() {
             (h * h * h / 6.0).min(h / w2),
             (h * h / 2.0).min(1.0 / w2),
         ];
+        // Forming ν h in double precision rounds it by up to ε ν h, which moves a term by that
+        // much of its natural scale (the slope of cos, sin is at most 1): where a term passes
+        // through zero near a quarter, half or whole period, that is all any double-precision
+        // evaluation can promise, and it is allowed on top (4 ε ν h, ν ≤ ω).
+        let argument = 4.0 * f64::EPSILON * omega * h;
         for k in 0..8 {
             let reference = v[3 + k];
             let scale = reference.abs().max(1e-6 * natural[k]);
-            let err = (got[k] - reference).abs() / scale;
+            let err = ((got[k] - reference).abs() - argument * natural[k]).max(0.0) / scale;
             worst = worst.max(err);
             assert!(
                 err <= 1e-12,
@@ -50,7 +55,7 @@ fn each_mode_matches_a_50_digit_exponential_of_its_augmented_system() {
         }
         cases += 1;
     }
-    assert_eq!(cases, 180);
+    assert_eq!(cases, 207);
     println!("worst deviation from the 50-digit exponential: {worst:e} (relative)");
 }
 
@@ -324,7 +329,7 @@ fn coefficients_of_the_whole_basis_are_those_of_each_mode_bit_for_bit() {
     // the step reads); read back, each must be the bits `ModeStep::new` gives for that mode
     // alone, so the 50-digit comparison above covers what the step uses.
     for model in [ModelKind::Full, ModelKind::TwoMass] {
-        for beta in [0.0, 2e-5] {
+        for beta in [0.0, 2e-5, 1e-3, 1e-2, 1.0] {
             let p = Parameters {
                 model,
                 beta,
