@@ -16,8 +16,12 @@
 //!
 //! with Φ_i = exp([[0, 1], [−ω², −2σ]] h) and γ₀, γ₁ its zero- and first-order-hold responses, all
 //! in closed form ([`ModeStep::new`]). A new step size costs the scalar functions of n modes
-//! (no matrix exponential); a step costs the products `W x` into the modes and `V η` back, on the
-//! kernel [`Kernel`] selects.
+//! (no matrix exponential), evaluated side by side: the undamped and under-damped forms are
+//! written without a branch (sin/cos, e^x from [`super::trig`]'s branch-free versions, both
+//! alternatives of a form computed and one selected), so one loop over the modes runs two or
+//! four of them per instruction on the kernel [`Kernel`] selects and gives each mode the bits
+//! it gets alone; the rigid, critically and over-damped modes follow one by one. A step costs
+//! the products `W x` into the modes and `V η` back, on the same kernel.
 //!
 //! Rigid-relative coordinates are kept exactly: the rigid mode is `φ_0 = e_0 / √M_00` (K e_0 = 0
 //! exactly), so `V_r0 = 0` for every deflection r ≥ 1, and the elastic rows of `W` have
@@ -180,9 +184,12 @@ impl ModeStep {
     /// Over-damped, e^{−σh} cosh and sinh are formed from the slow root λ_s = −ω²/(σ + μ)
     /// (no cancellation) and expm1(−2μh), so that neither overflows nor loses the slow decay,
     /// and the critically damped case is the limit μ → 0 of the same expressions. ω = 0 is the
-    /// double integrator. Where the closed forms of γ₀[0], γ₁[0] cancel, they come instead
+    /// double integrator. Undamped and under-damped modes take sin/cos of the half angle
+    /// νh/2 (cos x = (c − s)(c + s), 1 − cos x = 2s²; see [`undamped_lane`], [`damped_lane`]).
+    /// Where the closed forms of γ₀[0], γ₁[0] cancel, they come instead
     /// - for |λ| h = (ω + 2σ) h ≤ 0.5, from the series of S(t) = Φ12(t), S'' + 2σS' + ω²S = 0,
-    ///   S(0) = 0, S'(0) = 1, integrated once and twice;
+    ///   S(0) = 0, S'(0) = 1, integrated once and twice (under-damped: as polynomials in |λ| h
+    ///   with per-mode coefficients, [`hold_series_coefficients`]);
     /// - for ζ ≥ 2, from the two real roots: γ₀[0] = h (φ₁(λ_s h) − φ₁(λ_f h))/(λ_s − λ_f),
     ///   γ₁[0] = h² (φ₂(λ_s h) − φ₂(λ_f h))/(λ_s − λ_f), with λ_f = −(σ + μ).
     pub fn new(omega: f64, sigma: f64, h: f64) -> Self {
@@ -886,7 +893,9 @@ fn discretise_fixed<const N: usize>(basis: &ModalBasis, h: f64, coef: &mut [f64]
     } else {
         let h_on_route = arr(&l.h_on_route);
         for i in 0..N {
-            if !(h < h_on_route[i]) {
+            // (NaN h is on no route)
+            let on_route = h < h_on_route[i];
+            if !on_route {
                 own_step(basis, h, i, &mut terms);
             }
         }
