@@ -1,4 +1,6 @@
-//! Figures of the BEM rotor: µs per rotor evaluation and residual evaluations per element.
+//! Figures of the BEM rotor: µs per rotor evaluation and residual evaluations per element,
+//! cold (a first evaluation: [`Rotor::loads`]) and warm (a step of a co-simulation:
+//! [`Rotor::loads_warm`] along an input trajectory sampled every 10 ms).
 //! Run with `cargo bench -p rotor --bench bem`. Prints figures; asserts nothing on time.
 //! Wall clock and on-CPU time are both printed: on a shared machine the first counts the time
 //! other processes hold the core, the second does not (it still feels their cache traffic).
@@ -7,7 +9,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use fmi_layer::Model;
-use rotor::aero::{Inflow, Rotor, RotorParameters};
+use rotor::aero::{Inflow, Rotor, RotorParameters, WarmStart};
 use rotor::fmi2::table::Var;
 use rotor::fmi2::RotorFmu;
 
@@ -22,15 +24,19 @@ fn cpu_ns() -> Option<u64> {
         .ok()
 }
 
-/// Best of 7 runs of `reps` calls (scaled down by `BEM_BENCH_SCALE`, e.g. 100 under
-/// callgrind): `(wall clock, on-CPU time)` in µs per call.
-fn best_us(reps: u32, mut f: impl FnMut()) -> (f64, f64) {
+/// Repetitions scaled down by `BEM_BENCH_SCALE` (e.g. 100 under callgrind).
+fn scaled(reps: u32) -> u32 {
     let scale = std::env::var("BEM_BENCH_SCALE")
         .ok()
         .and_then(|s| s.parse::<u32>().ok())
         .unwrap_or(1)
         .max(1);
-    let reps = (reps / scale).max(1);
+    (reps / scale).max(1)
+}
+
+/// Best of 7 runs of `reps` calls: `(wall clock, on-CPU time)` in µs per call.
+fn best_us(reps: u32, mut f: impl FnMut()) -> (f64, f64) {
+    let reps = scaled(reps);
     f();
     let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..7 {
@@ -47,6 +53,21 @@ fn best_us(reps: u32, mut f: impl FnMut()) -> (f64, f64) {
     (wall, cpu)
 }
 
+/// A co-simulation-like input trajectory about `(v, ω, pitch)`, step `k` of h = 10 ms: wind
+/// with slow, medium and fast parts (±2.15 m/s, up to 0.039 m/s per step), rotor speed ±1 %
+/// and pitch ±0.5° slowly.
+fn trajectory(v: f64, omega: f64, pitch: f64, k: u32) -> Inflow {
+    use std::f64::consts::TAU;
+    let t = 0.01 * f64::from(k);
+    Inflow {
+        v: v + 1.5 * (TAU * 0.05 * t).sin()
+            + 0.5 * (TAU * 0.5 * t).sin()
+            + 0.15 * (TAU * 2.0 * t).sin(),
+        omega: omega * (1.0 + 0.01 * (TAU * 0.1 * t).sin()),
+        pitch: pitch + 0.5_f64.to_radians() * (TAU * 0.1 * t).sin(),
+    }
+}
+
 fn main() {
     let points = [
         ("below rated  v = 8, w = 1.36, pitch 0  ", 8.0, 1.36, 0.0),
@@ -57,25 +78,45 @@ fn main() {
     for n in [40, 100] {
         let params = RotorParameters {
             n_elements: n,
+            bem_tolerance: std::env::var("BEM_TOLERANCE")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(RotorParameters::default().bem_tolerance),
             ..Default::default()
         };
         let rotor = Rotor::new(params).expect("valid parameters");
-        println!("Rotor::loads, {n} elements, best of 7 runs");
+        println!("Rotor, {n} elements, best of 7 runs");
         for (name, v, omega, pitch_deg) in points {
-            let inflow = Inflow {
-                v,
-                omega,
-                pitch: f64::to_radians(pitch_deg),
-            };
+            let pitch = f64::to_radians(pitch_deg);
+            let inflow = Inflow { v, omega, pitch };
             let l = rotor.loads(&inflow).expect("valid inflow");
             let (wall, cpu) = best_us(20_000, || {
                 black_box(rotor.loads(black_box(&inflow)).expect("valid inflow"));
             });
             println!(
-                "  {name}: {wall:6.2} µs wall, {cpu:6.2} µs on CPU per evaluation, {:5.2} residual evaluations/element (max {}), converged {}",
+                "  {name} cold: {wall:6.2} µs wall, {cpu:6.2} µs on CPU per evaluation, {:5.2} residual evaluations/element (max {}), converged {}",
                 f64::from(l.iterations_total) / f64::from(n),
                 l.iterations_max,
                 l.converged
+            );
+            // Warm: consecutive steps of the trajectory, each started from the last.
+            let mut warm = WarmStart::new();
+            let mut k = 0u32;
+            let (mut evals, mut steps, mut max, mut converged) = (0u64, 0u64, 0, true);
+            let (wall, cpu) = best_us(20_000, || {
+                k = k.wrapping_add(1);
+                let l = rotor
+                    .loads_warm(black_box(&trajectory(v, omega, pitch, k)), &mut warm)
+                    .expect("valid inflow");
+                evals += u64::from(l.iterations_total);
+                steps += 1;
+                max = max.max(l.iterations_max);
+                converged &= l.converged;
+                black_box(l);
+            });
+            println!(
+                "  {name} warm: {wall:6.2} µs wall, {cpu:6.2} µs on CPU per evaluation, {:5.2} residual evaluations/element (max {max}), converged {converged}",
+                evals as f64 / steps as f64 / f64::from(n),
             );
         }
     }
@@ -94,17 +135,18 @@ fn main() {
     );
 
     // One co-simulation step of Rotor.fmu through the Model trait: set the three inputs, step,
-    // read Q1 (one rotor solve, lazily at the read), then read P_aero and thrust (cached).
+    // read Q1 (one rotor solve, lazily at the read, warm-started), then read P_aero and thrust
+    // (cached).
     let mut m = RotorFmu::new();
     m.initialize(0.0).expect("initialize");
     let mut t = 0.0;
     let mut k = 0u32;
     let (wall, cpu) = best_us(20_000, || {
         k = k.wrapping_add(1);
-        let w = 1.9 + 1e-6 * f64::from(k % 1000);
-        m.set_real(Var::V as u32, 11.5).expect("v");
-        m.set_real(Var::Omega as u32, w).expect("omega");
-        m.set_real(Var::Pitch as u32, 0.0).expect("pitch");
+        let i = trajectory(11.5, 1.95, 0.0, k);
+        m.set_real(Var::V as u32, i.v).expect("v");
+        m.set_real(Var::Omega as u32, i.omega).expect("omega");
+        m.set_real(Var::Pitch as u32, i.pitch).expect("pitch");
         m.do_step(t, 0.01).expect("step");
         t += 0.01;
         black_box(m.get_real(Var::Q1 as u32).expect("Q1"));
@@ -112,6 +154,6 @@ fn main() {
         black_box(m.get_real(Var::Thrust as u32).expect("thrust"));
     });
     println!(
-        "RotorFmu step (3 set_real, do_step, 3 get_real) near rated: {wall:6.2} µs wall, {cpu:6.2} µs on CPU"
+        "RotorFmu step (3 set_real, do_step, 3 get_real) near rated, warm start: {wall:6.2} µs wall, {cpu:6.2} µs on CPU"
     );
 }

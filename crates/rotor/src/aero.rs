@@ -86,6 +86,7 @@
 //! rotor (torque versus wind speed, rotor speed and pitch), not a specific turbine.
 #![forbid(unsafe_code)]
 
+use std::cell::Cell;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use crate::brent::{brent_with, Point, Tolerance};
@@ -160,20 +161,24 @@ impl Polar {
 
     /// `(C_L, C_D)` at angle of attack `alpha` (rad, any value; the flat plate is π-periodic).
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
+        self.coefficients_with(alpha, || libm::sincos(alpha))
+    }
+
+    /// [`Polar::coefficients`] with `(sin α, cos α)` supplied by `trig`, which is called only
+    /// where the flat plate enters (beyond `alpha_stall`). The BEM solver passes them from
+    /// `sin φ`, `cos φ` by angle difference, so that the polar costs no trigonometry of its own.
+    pub fn coefficients_with(&self, alpha: f64, trig: impl FnOnce() -> (f64, f64)) -> (f64, f64) {
         let attached = |a: f64| (2.0 * PI * a, self.cd0 + self.k_drag * a * a);
-        let flat = |a: f64| {
-            let (s, c) = libm::sincos(a);
-            (2.0 * s * c, self.cd0 + 2.0 * s * s)
-        };
+        let flat = |(s, c): (f64, f64)| (2.0 * s * c, self.cd0 + 2.0 * s * s);
         let x = alpha.abs();
         if x <= self.alpha_stall {
             attached(alpha)
         } else if x >= self.alpha_stall + Self::STALL_BLEND {
-            flat(alpha)
+            flat(trig())
         } else {
             let w = (x - self.alpha_stall) / Self::STALL_BLEND;
             let (cl_s, cd_s) = attached(self.alpha_stall.copysign(alpha));
-            let (cl_f, cd_f) = flat(alpha);
+            let (cl_f, cd_f) = flat(trig());
             ((1.0 - w) * cl_s + w * cl_f, (1.0 - w) * cd_s + w * cd_f)
         }
     }
@@ -222,7 +227,12 @@ pub struct RotorParameters {
     pub tip_loss: bool,
     /// Prandtl's hub-loss factor in the BEM residual.
     pub hub_loss: bool,
-    /// Tolerance of Brent's method on the inflow angle φ, in rad.
+    /// Tolerance of Brent's method on the inflow angle φ, in rad: each element's φ is
+    /// bracketed to a width below it. Default 1e-6 rad: the loads move by at most
+    /// `Σ |∂Q_i/∂φ| · bem_tolerance`, and `Σ |∂Q_i/∂φ| ≤ 2.1e7` N·m/rad on the operating range
+    /// (v 4–25 m/s, ω 0.8–2.3 rad/s, pitch 0–25°), so the torque error is below 21 N·m, 1 % of
+    /// the 0.5 % of rated torque the rotor is checked against CCBlade with (likewise below
+    /// 1.8 N of thrust); `tests/aero.rs` checks the bound.
     pub bem_tolerance: f64,
     /// Cap on the BEM residual evaluations per element (bracketing and Brent steps).
     pub bem_max_iterations: i32,
@@ -246,7 +256,7 @@ impl Default for RotorParameters {
             induction: true,
             tip_loss: true,
             hub_loss: false,
-            bem_tolerance: 1e-8,
+            bem_tolerance: 1e-6,
             bem_max_iterations: 500,
         }
     }
@@ -346,12 +356,27 @@ pub fn element_thrust(rho: f64, w2: f64, chord: f64, cl: f64, cd: f64, phi: f64,
 
 /// Prandtl's loss factor `(2/π) acos(exp(−f / |sin φ|))` for the exponent numerator `f`
 /// (`B (R − r) / (2 r)` at the tip, `B (r − R_hub) / (2 R_hub)` at the hub) and `|sin φ|`.
+///
+/// `(2/π) acos(y) = 1 − (2/π) asin(y)` with `y = exp(−f / |sin φ|)`; for `y ≤ 2⁻⁷` (most of the
+/// span) `asin y` is its Taylor series `y + y³/6 + 3y⁵/40 + 5y⁷/112`, whose remainder
+/// (`35 y⁹/1152 < 2.5e-21`) is far below the rounding of `F ≈ 1`: exact to rounding, without
+/// the division and polynomial of a library `acos`.
 fn prandtl_factor(f: f64, abs_sin_phi: f64) -> f64 {
     if abs_sin_phi == 0.0 {
         return 1.0;
     }
-    2.0 / PI * (-f / abs_sin_phi).exp().clamp(0.0, 1.0).acos()
+    let y = (-f / abs_sin_phi).exp().clamp(0.0, 1.0);
+    if y <= ASIN_SERIES_MAX {
+        let y2 = y * y;
+        let asin = y * (1.0 + y2 * (1.0 / 6.0 + y2 * (3.0 / 40.0 + y2 * (5.0 / 112.0))));
+        1.0 - 2.0 / PI * asin
+    } else {
+        2.0 / PI * y.acos()
+    }
 }
+
+/// Largest `y` for which [`prandtl_factor`] uses the series of `asin y` (2⁻⁷).
+const ASIN_SERIES_MAX: f64 = 1.0 / 128.0;
 
 /// Prandtl's tip-loss factor at radius `r` for inflow angle `phi`:
 /// `(2/π) acos(exp(−B (R − r) / (2 r |sin φ|)))`.
@@ -392,6 +417,25 @@ pub fn axial_induction_momentum(kappa: f64, loss: f64) -> f64 {
     }
 }
 
+/// `1 / (1 − a)` of the momentum/empirical region with `a` = [`axial_induction_momentum`],
+/// without forming `a`: `1 + κ` for `κ ≤ 2/3` (as `a = κ / (1 + κ)`), and for Buhl's
+/// correction `g₃ / (g₃ − g₁ + √g₂) = g₃ / (F − 5/3 + √g₂)` (`2√g₂` where `g₃` vanishes). The
+/// same quantity as `1 / (1 − a)`, at one division instead of two in Buhl's region and none below.
+pub fn momentum_factor(kappa: f64, loss: f64) -> f64 {
+    if kappa <= 2.0 / 3.0 {
+        1.0 + kappa
+    } else {
+        let fk = 2.0 * loss * kappa;
+        let g2 = fk - (4.0 / 3.0 - loss) * loss;
+        let g3 = fk - (25.0 / 9.0 - 2.0 * loss);
+        if g3.abs() < 1e-6 {
+            2.0 * g2.sqrt()
+        } else {
+            g3 / (loss - 5.0 / 3.0 + g2.sqrt())
+        }
+    }
+}
+
 /// Axial induction of the propeller-brake region (φ < 0): `a = κ / (κ − 1)` for `κ > 1`
 /// (the residual there does not use it; 0 otherwise, as in CCBlade).
 pub fn axial_induction_propeller_brake(kappa: f64) -> f64 {
@@ -422,6 +466,26 @@ pub fn ning_residual(
     }
 }
 
+/// Ning's residual as [`ning_residual`], from `κ`, `κ' cos φ`, the loss factor `F` and
+/// `1/λ_r = v / (ω r)`, without forming `a`: `sin φ · m(κ, F) − (cos φ − κ' cos φ) / λ_r` for
+/// φ > 0 with `m = 1 / (1 − a)` ([`momentum_factor`]), `sin φ (1 − κ) − (cos φ − κ' cos φ) / λ_r`
+/// for φ < 0. The same quantity; below `κ = 2/3` it takes no division at all.
+pub fn ning_residual_from_kappa(
+    phi: f64,
+    (sin_phi, cos_phi): (f64, f64),
+    kappa: f64,
+    kappa_p_cos: f64,
+    loss: f64,
+    inv_lambda_r: f64,
+) -> f64 {
+    let tangential = (cos_phi - kappa_p_cos) * inv_lambda_r;
+    if phi > 0.0 {
+        sin_phi * momentum_factor(kappa, loss) - tangential
+    } else {
+        sin_phi * (1.0 - kappa) - tangential
+    }
+}
+
 /// Lower end `ε` of Ning's brackets in rad, away from φ = 0 where `κ` is singular (CCBlade's value).
 pub const PHI_EPSILON: f64 = 1e-6;
 
@@ -444,6 +508,37 @@ const LOSS_EXPONENT_NEGLIGIBLE: f64 = 40.0;
 /// Relative lengthening of the Newton step from the neighbour's guess (see `Station::solve`).
 const NEWTON_OVERSHOOT: f64 = 0.02;
 
+/// Half-width of the warm-start pair around the Newton estimate, as a fraction of
+/// `bem_tolerance`: a pair that brackets the root is then narrower than Brent's stopping rule
+/// (half-width below `bem_tolerance / 2`), so no further evaluation is needed.
+const WARM_PAIR_FRACTION: f64 = 0.45;
+
+/// Largest `|φ − φ₀|` (rad) for which `sin φ`, `cos φ` come from those at `φ₀` by angle addition
+/// with the Taylor series of `sin δ`, `cos δ` ([`sincos_near`]).
+const TRIG_SERIES_MAX: f64 = 1.0 / 32.0;
+
+/// `(sin φ, cos φ)` from `(φ₀, sin φ₀, cos φ₀)` when `|δ| = |φ − φ₀| ≤ 1/32`: the angle-addition
+/// identity `sin(φ₀ + δ) = sin φ₀ cos δ + cos φ₀ sin δ`, `cos(φ₀ + δ) = cos φ₀ cos δ − sin φ₀ sin δ`
+/// with `sin δ = δ − δ³/6 + δ⁵/120 − δ⁷/5040` and `cos δ = 1 − δ²/2 + δ⁴/24 − δ⁶/720 + δ⁸/40320`,
+/// whose remainders (`δ⁹/9!`, `δ¹⁰/10!`, below 1e-19 relative) are far below rounding: as exact as
+/// a library `sincos`, at a dozen multiplications. `None` farther away.
+fn sincos_near(phi: f64, (phi0, s0, c0): (f64, f64, f64)) -> Option<(f64, f64)> {
+    let d = phi - phi0;
+    if d.abs() > TRIG_SERIES_MAX {
+        return None;
+    }
+    let d2 = d * d;
+    let sin_d =
+        d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+    let one_minus_cos_d = d2
+        * 0.5
+        * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+    Some((
+        s0 - s0 * one_minus_cos_d + c0 * sin_d,
+        c0 - c0 * one_minus_cos_d - s0 * sin_d,
+    ))
+}
+
 /// `sin φ`, `cos φ` and the loss factor at one bracket end, per station.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct BracketEnd {
@@ -460,6 +555,8 @@ struct Station {
     dr: f64,
     chord: f64,
     twist: f64,
+    sin_twist: f64,
+    cos_twist: f64,
     /// Local solidity `σ' = B c / (2π r)`.
     solidity: f64,
     /// `B (R − r) / (2 r)`, or 0 without tip loss.
@@ -470,24 +567,47 @@ struct Station {
     ends: [BracketEnd; 5],
 }
 
+/// What the residual of one element needs beside φ, fixed for one rotor evaluation: the angle
+/// `β = θ + pitch` with `α = φ − β` and its sine and cosine (so that the polar's flat plate takes
+/// `sin α`, `cos α` from `sin φ`, `cos φ` by angle difference), and `1/λ_r = v / (ω r)`.
+#[derive(Debug, Clone, Copy)]
+struct Operating {
+    beta: f64,
+    sin_beta: f64,
+    cos_beta: f64,
+    inv_lambda: f64,
+}
+
 /// What one residual evaluation leaves for the loads at the root.
 #[derive(Debug, Clone, Copy)]
 struct Trial {
     sin: f64,
     cos: f64,
-    a: f64,
+    /// `κ = σ' c_n / (4 F sin² φ)`.
+    kappa: f64,
     /// `κ' cos φ = σ' c_t / (4 F sin φ)`.
     kappa_p_cos: f64,
+    loss: f64,
     cl: f64,
     cd: f64,
 }
 
-/// What the solution at one element tells the next: its inflow angle and the slope of its
-/// residual there.
-#[derive(Debug, Clone, Copy)]
+/// What a solution tells a later solve of a nearby element or operating point: its inflow angle
+/// (rad) and the slope of its residual there (1/rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Hint {
     phi: f64,
     slope: f64,
+}
+
+impl Hint {
+    /// A usable start inside Ning's first bracket `(ε, π/2)` with a finite, non-zero slope.
+    fn usable(self) -> bool {
+        self.phi > PHI_EPSILON
+            && self.phi < FRAC_PI_2
+            && self.slope.is_finite()
+            && self.slope != 0.0
+    }
 }
 
 /// The hints of the last three elements solved, hub to tip.
@@ -518,15 +638,67 @@ impl Hints {
     }
 }
 
+/// The solution of a previous rotor evaluation, element by element (inflow angle and residual
+/// slope where it lay in Ning's first bracket), to start the next evaluation from: in a
+/// co-simulation each step evaluates an operating point close to the last one. See
+/// [`Rotor::loads_warm`] for what it changes (the cost) and what it does not (the bracket, hence
+/// which root).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WarmStart {
+    hints: Vec<Option<Hint>>,
+}
+
+impl WarmStart {
+    /// An empty warm start: the next evaluation is a cold one.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Forget the previous solution.
+    pub fn clear(&mut self) {
+        self.hints.clear();
+    }
+
+    /// Whether a previous solution is held.
+    pub fn is_empty(&self) -> bool {
+        self.hints.is_empty()
+    }
+
+    /// Per element `Some((φ in rad, residual slope in 1/rad))`, hub to tip, or `None` where the
+    /// element was not solved in Ning's first bracket (for serialization).
+    pub fn to_values(&self) -> Vec<Option<(f64, f64)>> {
+        self.hints
+            .iter()
+            .map(|h| h.map(|h| (h.phi, h.slope)))
+            .collect()
+    }
+
+    /// The inverse of [`WarmStart::to_values`]. Any values are safe: an entry that is not a
+    /// usable start (φ outside `(ε, π/2)`, a zero or non-finite slope) is ignored, and a list
+    /// whose length is not the rotor's number of elements makes the next evaluation cold.
+    pub fn from_values(values: &[Option<(f64, f64)>]) -> Self {
+        Self {
+            hints: values
+                .iter()
+                .map(|v| v.map(|(phi, slope)| Hint { phi, slope }))
+                .collect(),
+        }
+    }
+}
+
 impl Station {
     fn new(p: &RotorParameters, i: i32) -> Self {
         let r = p.element_radius(i);
         let b = f64::from(p.blades);
+        let twist = p.twist(r);
+        let (sin_twist, cos_twist) = libm::sincos(twist);
         let mut s = Station {
             r,
             dr: p.element_width(),
             chord: p.chord(r),
-            twist: p.twist(r),
+            twist,
+            sin_twist,
+            cos_twist,
             solidity: p.solidity(r),
             tip: if p.tip_loss {
                 b * (p.radius - r) / (2.0 * r)
@@ -559,6 +731,17 @@ impl Station {
         s
     }
 
+    /// The constants of this element at `inflow` (`v > 0`, `ω > 0`) given `(sin, cos)` of the
+    /// pitch: `β = θ + pitch` with `sin β`, `cos β` by angle addition, and `1/λ_r`.
+    fn operating(&self, inflow: &Inflow, (sp, cp): (f64, f64)) -> Operating {
+        Operating {
+            beta: self.twist + inflow.pitch,
+            sin_beta: self.sin_twist * cp + self.cos_twist * sp,
+            cos_beta: self.cos_twist * cp - self.sin_twist * sp,
+            inv_lambda: inflow.v / (inflow.omega * self.r),
+        }
+    }
+
     /// Prandtl's `F = F_tip F_hub` at `|sin φ|`.
     fn loss(&self, abs_sin: f64) -> f64 {
         let factor = |f: f64| {
@@ -571,48 +754,63 @@ impl Station {
         factor(self.tip) * factor(self.hub)
     }
 
-    /// Ning's residual at `phi` given its sine, cosine and loss factor (module docs), with
-    /// `inv_lambda = v / (ω r)`.
-    #[allow(clippy::too_many_arguments)]
+    /// Ning's residual at `phi` given its sine, cosine and loss factor (module docs).
     fn residual_at(
         &self,
         polar: &Polar,
+        op: &Operating,
         phi: f64,
         (s, c): (f64, f64),
         loss: f64,
-        pitch: f64,
-        inv_lambda: f64,
     ) -> (f64, Trial) {
-        let (cl, cd) = polar.coefficients(phi - self.twist - pitch);
-        let cn = cl * c + cd * s;
-        let ct = cl * s - cd * c;
-        let q = self.solidity / (4.0 * loss * s);
-        let kappa = q * cn / s;
-        let kappa_p_cos = q * ct;
-        let a = if phi > 0.0 {
-            axial_induction_momentum(kappa, loss)
-        } else {
-            axial_induction_propeller_brake(kappa)
-        };
-        let f = ning_residual(phi, (s, c), kappa, kappa_p_cos, a, 1.0 / inv_lambda);
+        // sin α, cos α of α = φ − β by angle difference, only where the flat plate needs them.
+        let (cl, cd) = polar.coefficients_with(phi - op.beta, || {
+            (
+                s * op.cos_beta - c * op.sin_beta,
+                c * op.cos_beta + s * op.sin_beta,
+            )
+        });
+        let cn = normal_coefficient(cl, cd, (s, c));
+        let ct = tangential_coefficient(cl, cd, (s, c));
+        // One division: σ' / (4 F sin² φ) gives both κ and κ' cos φ.
+        let u = self.solidity / (4.0 * loss * s * s);
+        let kappa = u * cn;
+        let kappa_p_cos = u * ct * s;
+        let f = ning_residual_from_kappa(phi, (s, c), kappa, kappa_p_cos, loss, op.inv_lambda);
         (
             f,
             Trial {
                 sin: s,
                 cos: c,
-                a,
+                kappa,
                 kappa_p_cos,
+                loss,
                 cl,
                 cd,
             },
         )
     }
 
-    /// Ning's residual at any `phi`.
-    fn residual(&self, polar: &Polar, phi: f64, pitch: f64, inv_lambda: f64) -> (f64, Trial) {
-        let (s, c) = libm::sincos(phi);
-        let loss = self.loss(s.abs());
-        self.residual_at(polar, phi, (s, c), loss, pitch, inv_lambda)
+    /// Ning's residual at any `phi`; its sine and cosine from `anchor` (the last point whose
+    /// trigonometry was computed directly) when it is near ([`sincos_near`]), directly
+    /// otherwise, which then becomes the anchor.
+    fn residual(
+        &self,
+        polar: &Polar,
+        op: &Operating,
+        phi: f64,
+        anchor: &Cell<Option<(f64, f64, f64)>>,
+    ) -> (f64, Trial) {
+        let sc = match anchor.get().and_then(|a| sincos_near(phi, a)) {
+            Some(sc) => sc,
+            None => {
+                let (s, c) = libm::sincos(phi);
+                anchor.set(Some((phi, s, c)));
+                (s, c)
+            }
+        };
+        let loss = self.loss(sc.0.abs());
+        self.residual_at(polar, op, phi, sc, loss)
     }
 
     /// Loads at inflow angle `phi` with sine and cosine `(s, c)`, induction `a`, `a'` and
@@ -673,45 +871,102 @@ impl Station {
         )
     }
 
-    /// Solve the element at `inflow` (module docs: Ning's bracket, Brent's method), with a
-    /// hint from the neighbouring element's solution to narrow the bracket first. Returns the
-    /// hint for the next element.
+    /// The loads at a trial point of the residual (its φ and what the evaluation left).
+    fn loads_at_trial(
+        &self,
+        p: &RotorParameters,
+        op: &Operating,
+        inflow: &Inflow,
+        phi: f64,
+        t: &Trial,
+    ) -> ElementSolution {
+        let a = if phi > 0.0 {
+            axial_induction_momentum(t.kappa, t.loss)
+        } else {
+            axial_induction_propeller_brake(t.kappa)
+        };
+        let kappa_p = t.kappa_p_cos / t.cos;
+        let a_prime = kappa_p / (1.0 - kappa_p);
+        self.loads(
+            p.rho,
+            f64::from(p.blades),
+            inflow,
+            (phi, t.sin, t.cos),
+            phi - op.beta,
+            (a, a_prime),
+            (t.cl, t.cd),
+        )
+    }
+
+    /// The element's loads at a given inflow angle `phi` (rad), with the induction, polar and
+    /// loss that Ning's residual takes there (whether or not `phi` is its root).
+    fn loads_at_phi(&self, p: &RotorParameters, inflow: &Inflow, phi: f64) -> ElementSolution {
+        let op = self.operating(inflow, libm::sincos(inflow.pitch));
+        let (s, c) = libm::sincos(phi);
+        let (_, t) = self.residual_at(&p.polar, &op, phi, (s, c), self.loss(s.abs()));
+        self.loads_at_trial(p, &op, inflow, phi, &t)
+    }
+
+    /// The solution at the root estimate `root`, with the other end `other` of its final
+    /// bracket (for the residual slope the next solve starts with), the evaluations taken and
+    /// whether the stopping rule was met.
+    fn finish(
+        &self,
+        p: &RotorParameters,
+        op: &Operating,
+        inflow: &Inflow,
+        root: &Point<Trial>,
+        other: (f64, f64),
+        (evaluations, converged): (u32, bool),
+    ) -> (ElementSolution, Option<Hint>) {
+        let mut e = self.loads_at_trial(p, op, inflow, root.x, &root.data);
+        e.iterations = evaluations;
+        e.converged = converged;
+        let slope = (root.fx - other.1) / (root.x - other.0);
+        let hint = Some(Hint { phi: root.x, slope }).filter(|h| h.usable());
+        (e, hint)
+    }
+
+    /// Solve the element at `inflow` (module docs: Ning's bracket, Brent's method). Inside
+    /// Ning's first bracket the search starts from `warm` (this element's solution at the
+    /// previous evaluation) when usable, else from `hint` (extrapolated from the neighbouring
+    /// elements). Returns the hint for the next element and the next evaluation.
     fn solve(
         &self,
         p: &RotorParameters,
+        op: &Operating,
         inflow: &Inflow,
         hint: Option<Hint>,
+        warm: Option<Hint>,
     ) -> (ElementSolution, Option<Hint>) {
         if !(p.induction && inflow.v > 0.0 && inflow.omega > 0.0) {
             return (self.free_stream(p, inflow), None);
         }
-        let inv_lambda = inflow.v / (inflow.omega * self.r);
         let polar = &p.polar;
-        let eval = |phi: f64| self.residual(polar, phi, inflow.pitch, inv_lambda);
+        let anchor = Cell::new(None);
+        let eval = |phi: f64| self.residual(polar, op, phi, &anchor);
         let point = |phi: f64| {
             let (fx, data) = eval(phi);
             Point { x: phi, fx, data }
         };
         let end = |k: usize| {
             let e = &self.ends[k];
-            let (fx, data) = self.residual_at(
-                polar,
-                e.phi,
-                (e.sin, e.cos),
-                e.loss,
-                inflow.pitch,
-                inv_lambda,
-            );
+            let (fx, data) = self.residual_at(polar, op, e.phi, (e.sin, e.cos), e.loss);
             Point { x: e.phi, fx, data }
         };
         let cap = u32::try_from(p.bem_max_iterations).unwrap_or(1).max(1);
         let mut evaluations = 2;
         let lo = end(0);
         let hi = end(1);
+        let tol = Tolerance {
+            xtol: p.bem_tolerance,
+            rtol: PHI_RTOL,
+        };
         let (x0, x1) = if lo.fx * hi.fx <= 0.0 {
             // The momentum/empirical region [ε, π/2]. Any sign change inside it is a root of
-            // Ning's first bracket: narrow it with the neighbour's solution (a guess of φ and a
-            // Newton step from it) before Brent's method.
+            // Ning's first bracket: narrow it with a start (the warm start or the neighbours'
+            // solution) and a Newton step from it before Brent's method. Each point evaluated
+            // replaces the bracket end of its sign, so the bracket stays inside [ε, π/2].
             let mut bracket = (lo, hi);
             let narrow = |(x0, x1): &mut (Point<Trial>, Point<Trial>), g: Point<Trial>| {
                 if (g.fx < 0.0) == (x0.fx < 0.0) {
@@ -720,23 +975,71 @@ impl Station {
                     *x1 = g;
                 }
             };
-            if let (Some(h), true) = (hint, lo.fx * hi.fx < 0.0) {
-                let guess = h.phi;
-                if guess > PHI_EPSILON && guess < FRAC_PI_2 && evaluations + 2 <= cap {
-                    let g = point(guess);
+            let inside = |x: f64, (x0, x1): &(Point<Trial>, Point<Trial>)| {
+                x > x0.x.min(x1.x) && x < x0.x.max(x1.x)
+            };
+            let start = match (warm.filter(|w| w.usable()), hint) {
+                (Some(w), _) => Some((w, true)),
+                (None, Some(h)) if h.phi > PHI_EPSILON && h.phi < FRAC_PI_2 => Some((h, false)),
+                _ => None,
+            };
+            if let (Some((h, is_warm)), true) = (start, lo.fx * hi.fx < 0.0) {
+                if evaluations + 2 <= cap {
+                    let g = point(h.phi);
                     narrow(&mut bracket, g);
                     evaluations += 1;
-                    // A Newton step with the neighbour's slope, lengthened a little so that it
-                    // usually lands just past the root: the bracket is then a few per cent of
-                    // the step wide and Brent's method needs about two more evaluations.
                     let step = -g.fx / h.slope;
-                    let next = guess
-                        + step * (1.0 + NEWTON_OVERSHOOT)
-                        + (2.0 * p.bem_tolerance).copysign(step);
-                    let (x0, x1) = (bracket.0.x, bracket.1.x);
-                    if g.fx != 0.0 && next > x0.min(x1) && next < x0.max(x1) {
-                        narrow(&mut bracket, point(next));
-                        evaluations += 1;
+                    if g.fx != 0.0 && is_warm {
+                        // Warm: the Newton estimate is usually within bem_tolerance of the
+                        // root; a pair of points ±0.45 bem_tolerance about it then brackets the
+                        // root within Brent's stopping rule. The far one first: when the
+                        // estimate fell short, it is the one that narrows.
+                        let d = WARM_PAIR_FRACTION * p.bem_tolerance;
+                        let far = h.phi + step + d.copysign(step);
+                        if inside(far, &bracket) {
+                            let pf = point(far);
+                            narrow(&mut bracket, pf);
+                            evaluations += 1;
+                            let near = h.phi + step - d.copysign(step);
+                            if (pf.fx < 0.0) != (g.fx < 0.0)
+                                && inside(near, &bracket)
+                                && evaluations < cap
+                            {
+                                let pn = point(near);
+                                evaluations += 1;
+                                if (pn.fx < 0.0) == (g.fx < 0.0) {
+                                    // [near, far] brackets the root and is 0.9 bem_tolerance
+                                    // wide: Brent's method would stop here at once and return
+                                    // the end with the smaller |R|; so does this.
+                                    let (r, o) = if pn.fx.abs() < pf.fx.abs() {
+                                        (pn, pf)
+                                    } else {
+                                        (pf, pn)
+                                    };
+                                    return self.finish(
+                                        p,
+                                        op,
+                                        inflow,
+                                        &r,
+                                        (o.x, o.fx),
+                                        (evaluations, true),
+                                    );
+                                }
+                                narrow(&mut bracket, pn);
+                            }
+                        }
+                    } else if g.fx != 0.0 {
+                        // A Newton step with the neighbour's slope, lengthened a little so that
+                        // it usually lands just past the root: the bracket is then a few per
+                        // cent of the step wide and Brent's method needs about two more
+                        // evaluations.
+                        let next = h.phi
+                            + step * (1.0 + NEWTON_OVERSHOOT)
+                            + (2.0 * p.bem_tolerance).copysign(step);
+                        if inside(next, &bracket) {
+                            narrow(&mut bracket, point(next));
+                            evaluations += 1;
+                        }
                     }
                 }
             }
@@ -752,32 +1055,22 @@ impl Station {
                 (hi, end(4))
             }
         };
-        let tol = Tolerance {
-            xtol: p.bem_tolerance,
-            rtol: PHI_RTOL,
-        };
         match brent_with(eval, x0, x1, tol, cap.saturating_sub(evaluations)) {
-            Ok(root) => {
-                let t = root.data;
-                let kappa_p = t.kappa_p_cos / t.cos;
-                let a_prime = kappa_p / (1.0 - kappa_p);
-                let mut e = self.loads(
-                    p.rho,
-                    f64::from(p.blades),
-                    inflow,
-                    (root.x, t.sin, t.cos),
-                    root.x - self.twist - inflow.pitch,
-                    (t.a, a_prime),
-                    (t.cl, t.cd),
-                );
-                e.iterations = evaluations + root.evaluations;
-                e.converged = root.converged && evaluations <= cap;
-                let slope = (root.fx - root.other.1) / (root.x - root.other.0);
-                let hint =
-                    (root.x > 0.0 && root.x < FRAC_PI_2 && slope.is_finite() && slope != 0.0)
-                        .then_some(Hint { phi: root.x, slope });
-                (e, hint)
-            }
+            Ok(root) => self.finish(
+                p,
+                op,
+                inflow,
+                &Point {
+                    x: root.x,
+                    fx: root.fx,
+                    data: root.data,
+                },
+                root.other,
+                (
+                    evaluations + root.evaluations,
+                    root.converged && evaluations <= cap,
+                ),
+            ),
             Err(_) => {
                 // No bracket holds a sign change: no BEM solution exists at this element.
                 let mut e = self.free_stream(p, inflow);
@@ -914,7 +1207,9 @@ impl RotorParameters {
     /// On its own, without the neighbour's hint that [`Rotor`] uses: the same solution to
     /// within `bem_tolerance` in φ.
     pub fn solve_element(&self, i: i32, inflow: &Inflow) -> ElementSolution {
-        Station::new(self, i).solve(self, inflow, None).0
+        let s = Station::new(self, i);
+        let op = s.operating(inflow, libm::sincos(inflow.pitch));
+        s.solve(self, &op, inflow, None, None).0
     }
 
     /// Every element's solution at `inflow`.
@@ -956,22 +1251,69 @@ impl Rotor {
 
     /// Every element's solution at `inflow`; `Err` names an invalid input.
     pub fn elements(&self, inflow: &Inflow) -> Result<Vec<ElementSolution>, ValueError> {
-        inflow.validate()?;
-        let mut hints = Hints::default();
-        Ok(self
-            .stations
-            .iter()
-            .map(|s| {
-                let (e, next) = s.solve(&self.params, inflow, hints.extrapolated());
-                hints.push(next);
-                e
-            })
-            .collect())
+        let mut out = Vec::with_capacity(self.stations.len());
+        self.solve_span(inflow, None, |e| out.push(*e))?;
+        Ok(out)
     }
 
-    /// Integrated loads at `inflow`; `Err` names an invalid input.
+    /// [`Rotor::elements`] started from `warm` (see [`Rotor::loads_warm`]), which is then
+    /// updated with this solution.
+    pub fn elements_warm(
+        &self,
+        inflow: &Inflow,
+        warm: &mut WarmStart,
+    ) -> Result<Vec<ElementSolution>, ValueError> {
+        let mut out = Vec::with_capacity(self.stations.len());
+        self.solve_span(inflow, Some(warm), |e| out.push(*e))?;
+        Ok(out)
+    }
+
+    /// Element `i`'s loads at a given inflow angle `phi` (rad), with the induction, polar and
+    /// loss factor that Ning's residual takes there, whether or not `phi` is its root: how an
+    /// error in φ moves the loads. `None` for an `i` outside the span.
+    pub fn element_at_phi(&self, i: usize, inflow: &Inflow, phi: f64) -> Option<ElementSolution> {
+        Some(
+            self.stations
+                .get(i)?
+                .loads_at_phi(&self.params, inflow, phi),
+        )
+    }
+
+    /// Integrated loads at `inflow`; `Err` names an invalid input. A cold evaluation: a pure
+    /// function of the parameters and `inflow`.
     pub fn loads(&self, inflow: &Inflow) -> Result<RotorLoads, ValueError> {
-        inflow.validate()?;
+        self.integrate(inflow, None)
+    }
+
+    /// Integrated loads at `inflow`, each element started from its solution in `warm` (a
+    /// previous evaluation, usually the last co-simulation step's), and `warm` updated with
+    /// this one.
+    ///
+    /// What it changes: inside Ning's first bracket `[ε, π/2]` the first point evaluated is
+    /// the previous φ, then a pair `±0.45 bem_tolerance` about the Newton estimate from it with
+    /// the previous residual slope; when the operating point moved little the pair brackets the
+    /// root within the tolerance and the element costs 5 residual evaluations (2 of them the
+    /// bracket ends, which are cheap), otherwise Brent's method goes on from the narrowed bracket.
+    /// What it does not change: the bracket ends are evaluated and Ning's rule picks the
+    /// bracket exactly as in a cold evaluation, and every point only replaces the end of its
+    /// sign, so the result is within `bem_tolerance` of a root in the bracket Ning's rule picks
+    /// (where that bracket holds one root, the root a cold evaluation and CCBlade find). Between
+    /// a cold and a warm evaluation of the same inputs φ differs by less than `bem_tolerance`,
+    /// the loads by the rounding of that (see `docs/rotor.md`); the result depends on `warm`
+    /// only within that bound.
+    pub fn loads_warm(
+        &self,
+        inflow: &Inflow,
+        warm: &mut WarmStart,
+    ) -> Result<RotorLoads, ValueError> {
+        self.integrate(inflow, Some(warm))
+    }
+
+    fn integrate(
+        &self,
+        inflow: &Inflow,
+        warm: Option<&mut WarmStart>,
+    ) -> Result<RotorLoads, ValueError> {
         let mut out = RotorLoads {
             torque: 0.0,
             power: 0.0,
@@ -985,17 +1327,79 @@ impl Rotor {
             iterations_max: 0,
             iterations_total: 0,
         };
-        let mut hints = Hints::default();
-        for s in &self.stations {
-            let (e, next) = s.solve(&self.params, inflow, hints.extrapolated());
-            hints.push(next);
+        self.solve_span(inflow, warm, |e| {
             out.torque += e.torque;
             out.thrust += e.thrust;
             out.converged &= e.converged;
             out.iterations_max = out.iterations_max.max(e.iterations);
             out.iterations_total += e.iterations;
-        }
+        })?;
         out.power = out.torque * inflow.omega;
         Ok(out)
+    }
+
+    /// Solve the elements hub to tip, each with the neighbours' hint and its warm start.
+    fn solve_span(
+        &self,
+        inflow: &Inflow,
+        mut warm: Option<&mut WarmStart>,
+        mut each: impl FnMut(&ElementSolution),
+    ) -> Result<(), ValueError> {
+        inflow.validate()?;
+        let n = self.stations.len();
+        if let Some(w) = warm.as_deref_mut() {
+            if w.hints.len() != n {
+                w.hints = vec![None; n];
+            }
+        }
+        let pitch_trig = libm::sincos(inflow.pitch);
+        let mut hints = Hints::default();
+        for (i, s) in self.stations.iter().enumerate() {
+            let op = if inflow.v > 0.0 && inflow.omega > 0.0 {
+                s.operating(inflow, pitch_trig)
+            } else {
+                Operating {
+                    beta: s.twist + inflow.pitch,
+                    sin_beta: 0.0,
+                    cos_beta: 1.0,
+                    inv_lambda: 0.0,
+                }
+            };
+            let previous = warm.as_deref().and_then(|w| w.hints[i]);
+            let (e, next) = s.solve(&self.params, &op, inflow, hints.extrapolated(), previous);
+            if let Some(w) = warm.as_deref_mut() {
+                w.hints[i] = next;
+            }
+            hints.push(next);
+            each(&e);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn series_trigonometry_is_as_exact_as_the_library() {
+        for k in 0..=4000 {
+            let phi0 = -1.0 + 4.0 * f64::from(k) / 4000.0;
+            let (s0, c0) = libm::sincos(phi0);
+            for j in -20..=20 {
+                let phi = phi0 + 0.999 * TRIG_SERIES_MAX * f64::from(j) / 20.0;
+                let (s, c) = sincos_near(phi, (phi0, s0, c0)).unwrap();
+                let (se, ce) = libm::sincos(phi);
+                assert!(
+                    (s - se).abs() <= 3.0 * f64::EPSILON,
+                    "{phi0} + {j}: {s} vs {se}"
+                );
+                assert!(
+                    (c - ce).abs() <= 3.0 * f64::EPSILON,
+                    "{phi0} + {j}: {c} vs {ce}"
+                );
+            }
+        }
+        assert!(sincos_near(0.5 + 1.01 * TRIG_SERIES_MAX, (0.5, 0.0, 1.0)).is_none());
     }
 }

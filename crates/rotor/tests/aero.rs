@@ -310,8 +310,10 @@ fn assert_momentum_balance(p: &RotorParameters, inflow: &Inflow, e: &rotor::aero
     let cn = e.cl * c + e.cd * s;
     let ct = e.cl * s - e.cd * c;
     let flow = (inflow.v * (1.0 - e.a)).atan2(inflow.omega * e.r * (1.0 + e.a_prime));
+    // φ is within bem_tolerance of the root, where flow = φ; a and a' are taken at φ, so the
+    // flow angle they give moves with φ too (at most a few times as fast on this rotor).
     assert!(
-        (flow - e.phi).abs() < 1e-7,
+        (flow - e.phi).abs() < 4.0 * p.bem_tolerance,
         "r = {}: phi {} vs {}",
         e.r,
         e.phi,
@@ -482,6 +484,195 @@ fn residual_evaluations_stay_few_over_the_operating_range() {
                     l.iterations_max
                 );
             }
+        }
+    }
+}
+
+/// The operating range of the tests: below rated, rated, above rated, high pitch.
+fn operating_grid() -> Vec<Inflow> {
+    let mut grid = vec![];
+    for v in [4.0, 6.0, 8.0, 11.5, 14.0, 18.0, 25.0] {
+        for omega in [0.8, 1.36, 1.95, 2.3] {
+            for pitch_deg in [0.0, 5.0, 10.0, 15.0, 25.0] {
+                grid.push(Inflow {
+                    v,
+                    omega,
+                    pitch: f64::to_radians(pitch_deg),
+                });
+            }
+        }
+    }
+    grid
+}
+
+/// `Σ_i |∂Q_i/∂φ_i|` (N·m/rad) and `Σ_i |∂T_i/∂φ_i|` (N/rad) at the solution, by central
+/// differences of the element loads at a given φ (induction, polar and loss taken there).
+fn load_sensitivity(rotor: &rotor::aero::Rotor, inflow: &Inflow) -> (f64, f64) {
+    let h = 1e-7;
+    let mut s = (0.0, 0.0);
+    for (i, e) in rotor.elements(inflow).unwrap().iter().enumerate() {
+        let up = rotor.element_at_phi(i, inflow, e.phi + h).unwrap();
+        let down = rotor.element_at_phi(i, inflow, e.phi - h).unwrap();
+        s.0 += ((up.torque - down.torque) / (2.0 * h)).abs();
+        s.1 += ((up.thrust - down.thrust) / (2.0 * h)).abs();
+    }
+    s
+}
+
+#[test]
+fn default_bem_tolerance_keeps_the_loads_within_one_percent_of_the_ccblade_criterion() {
+    // Issue 10's criterion: Q1 and thrust within 0.5 % of rated torque (and thrust) of
+    // CCBlade's. Each element's φ is bracketed to a width below bem_tolerance, so the loads
+    // move by at most Σ |∂Q_i/∂φ| · bem_tolerance; that bound must stay below 1 % of the
+    // criterion on the whole range, and the actual difference from a solve to 1e-13 rad below it.
+    let p = RotorParameters::default();
+    let rotor = rotor::aero::Rotor::new(p).unwrap();
+    let tight = rotor::aero::Rotor::new(RotorParameters {
+        bem_tolerance: 1e-13,
+        ..p
+    })
+    .unwrap();
+    let rated_thrust = p.loads(&rated()).unwrap().thrust;
+    let (q_budget, t_budget) = (0.01 * 0.005 * RATED_TORQUE, 0.01 * 0.005 * rated_thrust);
+    for inflow in operating_grid() {
+        let (sq, st) = load_sensitivity(&rotor, &inflow);
+        let (bound_q, bound_t) = (sq * p.bem_tolerance, st * p.bem_tolerance);
+        assert!(bound_q < q_budget, "{inflow:?}: {bound_q} N.m");
+        assert!(bound_t < t_budget, "{inflow:?}: {bound_t} N");
+        let (a, b) = (rotor.loads(&inflow).unwrap(), tight.loads(&inflow).unwrap());
+        assert!((a.torque - b.torque).abs() <= bound_q + 1e-9 * b.torque.abs());
+        assert!((a.thrust - b.thrust).abs() <= bound_t + 1e-9 * b.thrust.abs());
+    }
+}
+
+/// A co-simulation-like input sequence at h = 10 ms about `(v, ω, pitch)`.
+fn trajectory(v: f64, omega: f64, pitch: f64, k: u32) -> Inflow {
+    use std::f64::consts::TAU;
+    let t = 0.01 * f64::from(k);
+    Inflow {
+        v: v + 1.5 * (TAU * 0.05 * t).sin()
+            + 0.5 * (TAU * 0.5 * t).sin()
+            + 0.15 * (TAU * 2.0 * t).sin(),
+        omega: omega * (1.0 + 0.01 * (TAU * 0.1 * t).sin()),
+        pitch: pitch + 0.5_f64.to_radians() * (TAU * 0.1 * t).sin(),
+    }
+}
+
+#[test]
+fn warm_start_finds_the_root_of_nings_bracket_to_the_tolerance_in_fewer_evaluations() {
+    // Along a co-simulation-like sequence, every element's φ from the warm start is within
+    // bem_tolerance of the root solved to 1e-13 rad from Ning's bracket alone (one root per
+    // bracket on this rotor), and the warm start saves residual evaluations.
+    let p = RotorParameters::default();
+    let rotor = rotor::aero::Rotor::new(p).unwrap();
+    let reference = RotorParameters {
+        bem_tolerance: 1e-13,
+        ..p
+    };
+    for (v, omega, pitch_deg) in [
+        (8.0, 1.36, 0.0),
+        (11.5, 1.95, 0.0),
+        (18.0, 1.95, 15.0),
+        (4.0, 2.3, 15.0),
+    ] {
+        let mut warm = rotor::aero::WarmStart::new();
+        let (mut warm_evals, mut cold_evals) = (0, 0);
+        for k in 0..200 {
+            let inflow = trajectory(v, omega, f64::to_radians(pitch_deg), k);
+            let elements = rotor.elements_warm(&inflow, &mut warm).unwrap();
+            for (i, e) in elements.iter().enumerate() {
+                assert!(e.converged);
+                let alone = reference.solve_element(i as i32, &inflow);
+                assert!(
+                    (e.phi - alone.phi).abs() <= p.bem_tolerance,
+                    "{inflow:?}, element {i}: {} vs {}",
+                    e.phi,
+                    alone.phi
+                );
+                assert_momentum_balance(&p, &inflow, e);
+            }
+            if k > 0 {
+                warm_evals += elements.iter().map(|e| e.iterations).sum::<u32>();
+                cold_evals += rotor.loads(&inflow).unwrap().iterations_total;
+            }
+        }
+        // The warm pair closes the bracket in most elements: 5 evaluations (2 bracket ends).
+        let per_element = f64::from(warm_evals) / f64::from(199 * p.n_elements);
+        assert!(
+            per_element < 5.6,
+            "{v}: {per_element} evaluations per element"
+        );
+        assert!(warm_evals < cold_evals, "{v}: {warm_evals} vs {cold_evals}");
+    }
+}
+
+#[test]
+fn any_warm_start_gives_the_cold_root() {
+    // Garbage warm starts (outside the bracket, NaN, zero or huge slopes, a wrong length) are
+    // ignored or only cost evaluations: the root is that of Ning's bracket, to the tolerance.
+    let p = RotorParameters::default();
+    let rotor = rotor::aero::Rotor::new(p).unwrap();
+    let n = p.n_elements as usize;
+    let junk: Vec<Vec<Option<(f64, f64)>>> = vec![
+        vec![Some((f64::NAN, 1.0)); n],
+        vec![Some((0.3, 0.0)); n],
+        vec![Some((1.2, 1e300)); n],
+        vec![Some((-1.0, 1.0)); n],
+        vec![Some((0.05, -1e-300)); n],
+        vec![Some((0.7, 1.0)); 3],
+        (0..n).map(|i| Some((1e-3 * i as f64, 1e3))).collect(),
+    ];
+    for inflow in [
+        rated(),
+        trajectory(18.0, 1.95, 0.26, 7),
+        trajectory(4.0, 2.3, 0.26, 3),
+    ] {
+        let cold = rotor.elements(&inflow).unwrap();
+        for values in &junk {
+            let mut warm = rotor::aero::WarmStart::from_values(values);
+            let warm_elements = rotor.elements_warm(&inflow, &mut warm).unwrap();
+            for (a, b) in warm_elements.iter().zip(&cold) {
+                assert!(a.converged);
+                assert!((a.phi - b.phi).abs() < 2.0 * p.bem_tolerance, "{values:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn cheaper_forms_equal_the_textbook_ones() {
+    use rotor::aero::{
+        axial_induction_momentum, momentum_factor, ning_residual, ning_residual_from_kappa,
+        prandtl_tip_loss,
+    };
+    // 1 / (1 − a) without forming a, across momentum theory, Buhl's region and g3 = 0.
+    for f in [0.2, 0.5, 0.8, 1.0] {
+        for k in 0..400 {
+            let kappa = 0.01 * f64::from(k);
+            let direct = 1.0 / (1.0 - axial_induction_momentum(kappa, f));
+            let m = momentum_factor(kappa, f);
+            assert!(
+                (m / direct - 1.0).abs() < 1e-9,
+                "F {f}, kappa {kappa}: {m} vs {direct}"
+            );
+            let (s, c) = (0.3f64.sin(), 0.3f64.cos());
+            let a = axial_induction_momentum(kappa, f);
+            let r1 = ning_residual(0.3, (s, c), kappa, 0.01, a, 5.0);
+            let r2 = ning_residual_from_kappa(0.3, (s, c), kappa, 0.01, f, 0.2);
+            assert!((r1 - r2).abs() < 1e-9 * (1.0 + r1.abs()), "{r1} vs {r2}");
+        }
+    }
+    // Prandtl's factor with the series of asin on both sides of its switch (y = 2^-7).
+    for k in 0..2000 {
+        let r = 1.5 + 0.0185 * f64::from(k);
+        for phi in [0.02, 0.1, 0.4, 1.2] {
+            let x = 3.0 * (38.5 - r) / (2.0 * r * f64::sin(phi));
+            let textbook = 2.0 / PI * (-x).exp().acos();
+            let f = prandtl_tip_loss(3.0, 38.5, r, phi);
+            assert!(
+                (f - textbook).abs() < 4.0 * f64::EPSILON,
+                "r {r}, phi {phi}: {f} vs {textbook}"
+            );
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use fmi_layer::instance::{FmiState, Instance, Status};
 use fmi_layer::Model;
-use rotor::aero::{Inflow, RotorParameters};
+use rotor::aero::{Inflow, Rotor, RotorParameters, WarmStart, RATED_TORQUE};
 use rotor::fmi2::table::Var;
 use rotor::fmi2::RotorFmu;
 
@@ -61,17 +61,24 @@ fn initialize_step_and_read_outputs() {
     }
     inst.set_real(&[vr(Var::V)], &[9.0]).unwrap();
     inst.get_real(&outs, &mut out).unwrap();
-    assert_eq!(
-        out,
-        [direct.torque, direct.power, direct.thrust, direct.tsr]
+    // Warm-started from the solve at initialization: the same root to bem_tolerance, which
+    // moves the loads by less than 1 % of the 0.5 % of rated torque and thrust the rotor is
+    // held to (`tests/aero.rs` checks that bound).
+    let budget = 0.01 * 0.005;
+    assert!(
+        (out[0] - direct.torque).abs() < budget * RATED_TORQUE,
+        "{out:?}"
     );
+    assert!((out[1] - direct.power).abs() < budget * RATED_TORQUE * 1.6);
+    assert!((out[2] - direct.thrust).abs() < budget * direct.thrust);
+    assert_eq!(out[3], direct.tsr);
     let mut b = [0];
     inst.get_boolean(&[vr(Var::BemConverged)], &mut b).unwrap();
     assert_eq!(b, [1]);
     let mut it = [0];
     inst.get_integer(&[vr(Var::BemIterationsMax)], &mut it)
         .unwrap();
-    assert_eq!(it[0] as u32, direct.iterations_max);
+    assert!(it[0] as u32 <= direct.iterations_max);
 }
 
 #[test]
@@ -161,6 +168,8 @@ fn inputs_are_solved_once_on_the_first_read_and_equal_an_eager_evaluation() {
     let mut m = RotorFmu::new();
     m.initialize(0.0).unwrap();
     let p = *m.parameters();
+    let rotor = Rotor::new(p).unwrap();
+    let mut warm = WarmStart::new();
     for (k, (v, omega, pitch)) in [(8.0, 1.3, 0.0), (14.0, 1.95, 0.1), (4.0, 2.3, 0.26)]
         .into_iter()
         .enumerate()
@@ -172,7 +181,11 @@ fn inputs_are_solved_once_on_the_first_read_and_equal_an_eager_evaluation() {
         m.do_step(k as f64 * 0.01, 0.01).unwrap();
         let q1 = m.get_real(vr(Var::Q1)).unwrap();
         assert!(m.loads_cached(), "the first read solves the rotor");
-        let eager = p.loads(&Inflow { v, omega, pitch }).unwrap();
+        // The FMU starts each solve from the last (warm_start, default): the same as the
+        // library's warm-started evaluation of the same sequence, bit for bit.
+        let eager = rotor
+            .loads_warm(&Inflow { v, omega, pitch }, &mut warm)
+            .unwrap();
         assert_eq!(q1.to_bits(), eager.torque.to_bits());
         assert_eq!(m.get_real(vr(Var::Thrust)).unwrap(), eager.thrust);
         assert_eq!(m.get_real(vr(Var::PAero)).unwrap(), eager.power);
@@ -181,11 +194,25 @@ fn inputs_are_solved_once_on_the_first_read_and_equal_an_eager_evaluation() {
             eager.iterations_total
         );
     }
-    // A parameter change drops the cache too, and the new value is used.
+    // A parameter change drops the cache and the warm start, and the new value is used.
     m.set_real(vr(Var::Rho), 1.0).unwrap();
     assert!(!m.loads_cached());
     let eager = RotorParameters { rho: 1.0, ..p }.loads(m.inflow()).unwrap();
     assert_eq!(m.get_real(vr(Var::Q1)).unwrap(), eager.torque);
+    // Without the warm start every solve is the cold one, a pure function of the inputs.
+    m.set_boolean(vr(Var::WarmStart), false).unwrap();
+    for (v, omega, pitch) in [(9.0, 1.5, 0.0), (9.1, 1.5, 0.0), (9.0, 1.5, 0.0)] {
+        m.set_real(vr(Var::V), v).unwrap();
+        m.set_real(vr(Var::Omega), omega).unwrap();
+        m.set_real(vr(Var::Pitch), pitch).unwrap();
+        let cold = RotorParameters { rho: 1.0, ..p }
+            .loads(&Inflow { v, omega, pitch })
+            .unwrap();
+        assert_eq!(
+            m.get_real(vr(Var::Q1)).unwrap().to_bits(),
+            cold.torque.to_bits()
+        );
+    }
 }
 
 #[test]

@@ -3,19 +3,23 @@
 //! [`table`] holds the variable table; [`RotorFmu`] implements [`fmi_layer::Model`] over
 //! [`crate::aero`]. The outputs are algebraic in the inputs and evaluated lazily: setting an
 //! input or parameter only drops the cached loads, and the first read of an output afterwards
-//! solves the rotor once (the span geometry is cached too, until a parameter changes). The
-//! result is the same pure function of parameters and inputs as an eager evaluation, so
-//! `do_step` only advances the time and FMU states hold no cache.
+//! solves the rotor once (the span geometry is cached too, until a parameter changes).
+//!
+//! With `warm_start` (default) each solve starts from the previous solve's inflow angles
+//! ([`Rotor::loads_warm`]): the same bracket and root as a cold solve, to `bem_tolerance`, at
+//! fewer residual evaluations. The warm start is part of the FMU state (serialized with it), so
+//! a restored state replays bit for bit; `warm_start = false` makes every solve a cold one, a
+//! pure function of parameters and inputs. `do_step` only advances the time.
 #![forbid(unsafe_code)]
 
 pub mod table;
 
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
 
 use fmi_layer::table::{DefaultExperiment, ModelInfo, Variable};
 use fmi_layer::{Model, ModelError, ModelResult};
 
-use crate::aero::{Inflow, Polar, Rotor, RotorLoads, RotorParameters, ValueError};
+use crate::aero::{Inflow, Polar, Rotor, RotorLoads, RotorParameters, ValueError, WarmStart};
 use fmi_layer::bytes::{Reader, Writer};
 use table::Var;
 
@@ -40,8 +44,9 @@ pub static INFO: ModelInfo = ModelInfo {
     linear: false,
 };
 
-/// Version of the serialized state layout of [`RotorFmu`] (2: `tip_loss`, `hub_loss`).
-pub const STATE_VERSION: u32 = 2;
+/// Version of the serialized state layout of [`RotorFmu`] (2: `tip_loss`, `hub_loss`; 3:
+/// `warm_start` and the warm start's inflow angles).
+pub const STATE_VERSION: u32 = 3;
 
 /// The Rotor FMU instance: parameters, present inputs, and the loads they give (computed on
 /// first read).
@@ -53,6 +58,10 @@ pub struct RotorFmu {
     rotor: OnceCell<Result<Rotor, ValueError>>,
     /// The loads at `inflow`, solved on first read after an input or parameter change.
     loads: OnceCell<Result<RotorLoads, ValueError>>,
+    /// Start each solve from the previous one's inflow angles.
+    warm_start: bool,
+    /// The previous solve's inflow angles (empty: the next solve is cold).
+    warm: RefCell<WarmStart>,
     time: f64,
     initialized: bool,
 }
@@ -75,6 +84,8 @@ impl RotorFmu {
             inflow,
             rotor: OnceCell::new(),
             loads: OnceCell::new(),
+            warm_start: true,
+            warm: RefCell::new(WarmStart::new()),
             time: 0.0,
             initialized: false,
         }
@@ -99,7 +110,13 @@ impl RotorFmu {
                     .get_or_init(|| Rotor::new(self.params))
                     .as_ref()
                     .map_err(Clone::clone)
-                    .and_then(|rotor| rotor.loads(&self.inflow))
+                    .and_then(|rotor| {
+                        if self.warm_start {
+                            rotor.loads_warm(&self.inflow, &mut self.warm.borrow_mut())
+                        } else {
+                            rotor.loads(&self.inflow)
+                        }
+                    })
             })
             .as_ref()
     }
@@ -115,10 +132,12 @@ impl RotorFmu {
         self.loads = OnceCell::new();
     }
 
-    /// A parameter changed: the span geometry and the loads are rebuilt on the next read.
+    /// A parameter changed: the span geometry and the loads are rebuilt on the next read,
+    /// and the next solve is cold.
     fn parameters_changed(&mut self) {
         self.rotor = OnceCell::new();
         self.loads = OnceCell::new();
+        self.warm.get_mut().clear();
     }
 
     fn output(&self) -> ModelResult<&RotorLoads> {
@@ -263,6 +282,7 @@ impl Model for RotorFmu {
             Var::Induction => Ok(self.params.induction),
             Var::TipLoss => Ok(self.params.tip_loss),
             Var::HubLoss => Ok(self.params.hub_loss),
+            Var::WarmStart => Ok(self.warm_start),
             Var::BemConverged => Ok(self.output()?.converged),
             _ => Err(unknown(vr, "Boolean")),
         }
@@ -273,6 +293,7 @@ impl Model for RotorFmu {
             Var::Induction => self.params.induction = value,
             Var::TipLoss => self.params.tip_loss = value,
             Var::HubLoss => self.params.hub_loss = value,
+            Var::WarmStart => self.warm_start = value,
             _ => return Err(unknown(vr, "settable Boolean")),
         }
         self.parameters_changed();
@@ -326,6 +347,30 @@ impl Model for RotorFmu {
         w.f64(self.inflow.pitch);
         w.bool(self.initialized);
         w.f64(self.time);
+        w.bool(self.warm_start);
+        let warm = self.warm.borrow().to_values();
+        w.u32(u32::try_from(warm.len()).unwrap_or(u32::MAX));
+        for h in warm {
+            w.bool(h.is_some());
+            if let Some((phi, slope)) = h {
+                w.f64(phi);
+                w.f64(slope);
+            }
+        }
+        // The loads solved at the present inputs, if any (with the warm start they depend on
+        // which solve came before, so a restored state carries them rather than solving again).
+        match self.loads.get() {
+            Some(Ok(l)) => {
+                w.bool(true);
+                for x in [l.torque, l.power, l.thrust, l.tsr] {
+                    w.f64(x);
+                }
+                w.bool(l.converged);
+                w.u32(l.iterations_max);
+                w.u32(l.iterations_total);
+            }
+            _ => w.bool(false),
+        }
         w.0
     }
 
@@ -370,12 +415,48 @@ fn decode(bytes: &[u8]) -> Result<RotorFmu, String> {
     };
     let initialized = r.bool("initialized")?;
     let time = r.f64("time")?;
+    let warm_start = r.bool("warm_start")?;
+    let n = r.u32("warm start length")?;
+    if n != 0 && i64::from(n) != i64::from(p.n_elements) {
+        return Err(format!(
+            "warm start length {n} is neither 0 nor n_elements = {}",
+            p.n_elements
+        ));
+    }
+    let mut warm = Vec::new();
+    for _ in 0..n {
+        warm.push(if r.bool("warm start entry")? {
+            Some((r.f64("warm start phi")?, r.f64("warm start slope")?))
+        } else {
+            None
+        });
+    }
+    let cached = if r.bool("loads cached")? {
+        Some(RotorLoads {
+            torque: r.f64("Q1")?,
+            power: r.f64("P_aero")?,
+            thrust: r.f64("thrust")?,
+            tsr: r.f64("tsr")?,
+            converged: r.bool("bem_converged")?,
+            iterations_max: r.u32("bem_iterations_max")?,
+            iterations_total: r.u32("bem_evaluations")?,
+        })
+    } else {
+        None
+    };
     r.finish()?;
     inflow.validate().map_err(|e| e.to_string())?;
     if initialized {
         p.validate().map_err(|e| e.to_string())?;
     }
     let mut m = RotorFmu::with(p, inflow);
+    m.warm_start = warm_start;
+    m.warm = RefCell::new(WarmStart::from_values(&warm));
+    if let Some(l) = cached {
+        // Solved from a warm start before the state was saved: kept as solved, as a fresh
+        // solve would start from the warm start it left and differ in the last bits.
+        let _ = m.loads.set(Ok(l));
+    }
     m.initialized = initialized;
     m.time = time;
     Ok(m)

@@ -59,14 +59,16 @@ fmi_layer::variable_table! {
         "Stall angle: C_L = 2 pi alpha up to it, flat plate from alpha_stall + 8 deg, linear blend between", [];
     Induction = 113, "induction", boolean(true), Parameter, Fixed, None,
         "Solve axial and tangential induction by BEM, Ning's guaranteed-convergence method with Buhl's high-induction correction (false: inflow from v and omega r directly)", [];
-    BemTolerance = 114, "bem_tolerance", real(1e-8, "rad", POS, None), Parameter, Fixed, None,
-        "Tolerance of Brent's method on the inflow angle phi of each element; must be > 0", [];
+    BemTolerance = 114, "bem_tolerance", real(1e-6, "rad", POS, None), Parameter, Fixed, None,
+        "Tolerance of Brent's method on the inflow angle phi of each element (the root is bracketed to this width); the default 1e-6 rad keeps the error it causes below 21 N.m of Q1 on the operating range, 1 % of the 0.5 % of rated torque the rotor is checked against CCBlade with; must be > 0", [];
     BemMaxIterations = 115, "bem_max_iterations", integer(500, 1, None), Parameter, Fixed, None,
         "Cap on the BEM residual evaluations per element (bracket ends and Brent steps)", [];
     TipLoss = 116, "tip_loss", boolean(true), Parameter, Fixed, None,
         "Prandtl tip loss in the BEM residual", [];
     HubLoss = 117, "hub_loss", boolean(false), Parameter, Fixed, None,
         "Prandtl hub loss in the BEM residual", [];
+    WarmStart = 118, "warm_start", boolean(true), Parameter, Fixed, None,
+        "Start each BEM solve from the previous solve's inflow angles: the same bracket and root as a cold solve, to bem_tolerance, at fewer residual evaluations (the warm start is part of the FMU state); false: every solve cold, a pure function of parameters and inputs", [];
 
     Area = 200, "area", calculated("m2", POS), CalculatedParameter, Fixed, CALC,
         "Swept area pi R^2", [];
