@@ -513,6 +513,11 @@ const NEWTON_OVERSHOOT: f64 = 0.02;
 /// (half-width below `bem_tolerance / 2`), so no further evaluation is needed.
 const WARM_PAIR_FRACTION: f64 = 0.45;
 
+/// Longest Newton step (rad) from the previous solution that the warm start takes as a
+/// co-simulation step (there |Δφ| per 10 ms step is below about 1e-3 rad); beyond it the element
+/// is solved as cold.
+const WARM_STEP_MAX: f64 = 0.01;
+
 /// Largest `|φ − φ₀|` (rad) for which `sin φ`, `cos φ` come from those at `φ₀` by angle addition
 /// with the Taylor series of `sin δ`, `cos δ` ([`sincos_near`]).
 const TRIG_SERIES_MAX: f64 = 1.0 / 32.0;
@@ -978,29 +983,33 @@ impl Station {
             let inside = |x: f64, (x0, x1): &(Point<Trial>, Point<Trial>)| {
                 x > x0.x.min(x1.x) && x < x0.x.max(x1.x)
             };
-            let start = match (warm.filter(|w| w.usable()), hint) {
-                (Some(w), _) => Some((w, true)),
-                (None, Some(h)) if h.phi > PHI_EPSILON && h.phi < FRAC_PI_2 => Some((h, false)),
-                _ => None,
-            };
-            if let (Some((h, is_warm)), true) = (start, lo.fx * hi.fx < 0.0) {
+            let mut warm_used = false;
+            if let (Some(w), true) = (warm.filter(|w| w.usable()), lo.fx * hi.fx < 0.0) {
                 if evaluations + 2 <= cap {
-                    let g = point(h.phi);
-                    narrow(&mut bracket, g);
+                    let g = point(w.phi);
                     evaluations += 1;
-                    let step = -g.fx / h.slope;
-                    if g.fx != 0.0 && is_warm {
-                        // Warm: the Newton estimate is usually within bem_tolerance of the
-                        // root; a pair of points ±0.45 bem_tolerance about it then brackets the
-                        // root within Brent's stopping rule. The far one first: when the
-                        // estimate fell short, it is the one that narrows.
+                    let step = -g.fx / w.slope;
+                    // Only a step of a co-simulation: a longer Newton step means the operating
+                    // point jumped, where the previous root says little and could lead to
+                    // another root than a cold solve picks (several roots in one bracket occur
+                    // at the hub element with hub loss); then the cold path below is taken, with
+                    // this evaluation counted and not used.
+                    if g.fx == 0.0 || step.abs() <= WARM_STEP_MAX {
+                        warm_used = true;
+                        narrow(&mut bracket, g);
+                    }
+                    if warm_used && g.fx != 0.0 {
+                        // The Newton estimate is usually within bem_tolerance of the root; a
+                        // pair of points ±0.45 bem_tolerance about it then brackets the root
+                        // within Brent's stopping rule. The far one first: when the estimate
+                        // fell short, it is the one that narrows.
                         let d = WARM_PAIR_FRACTION * p.bem_tolerance;
-                        let far = h.phi + step + d.copysign(step);
-                        if inside(far, &bracket) {
+                        let far = w.phi + step + d.copysign(step);
+                        if inside(far, &bracket) && evaluations < cap {
                             let pf = point(far);
                             narrow(&mut bracket, pf);
                             evaluations += 1;
-                            let near = h.phi + step - d.copysign(step);
+                            let near = w.phi + step - d.copysign(step);
                             if (pf.fx < 0.0) != (g.fx < 0.0)
                                 && inside(near, &bracket)
                                 && evaluations < cap
@@ -1028,11 +1037,21 @@ impl Station {
                                 narrow(&mut bracket, pn);
                             }
                         }
-                    } else if g.fx != 0.0 {
+                    }
+                }
+            }
+            let cold_hint = hint.filter(|h| h.phi > PHI_EPSILON && h.phi < FRAC_PI_2);
+            if let (false, Some(h), true) = (warm_used, cold_hint, lo.fx * hi.fx < 0.0) {
+                if evaluations + 2 <= cap {
+                    let g = point(h.phi);
+                    narrow(&mut bracket, g);
+                    evaluations += 1;
+                    if g.fx != 0.0 {
                         // A Newton step with the neighbour's slope, lengthened a little so that
                         // it usually lands just past the root: the bracket is then a few per
                         // cent of the step wide and Brent's method needs about two more
                         // evaluations.
+                        let step = -g.fx / h.slope;
                         let next = h.phi
                             + step * (1.0 + NEWTON_OVERSHOOT)
                             + (2.0 * p.bem_tolerance).copysign(step);
