@@ -7,8 +7,8 @@ Runs, at the systems' step h = 10 ms, each for ``--stop-time`` simulated seconds
 
 - ``floor``: libcosim's own cost. The same structure as the open-loop system (three simulators,
   four connections, each simulator stepped every 10 ms) but every simulator a trivial FMU:
-  ``Rotor.fmu`` with one span element, no induction and no wind (a few hundred ns of model work
-  per step), its outputs wired to the others' inputs.
+  ``Rotor.fmu`` with one span element, no induction and no wind (one free-stream blade element
+  per step, no iteration), its outputs wired to the others' inputs.
 - ``open loop``: ``OspSystemStructure_OpenLoop.xml`` (Rotor <-> Gearbox <-> Generator), and the
   same with ``rotor.warm_start = false`` (every BEM solve cold).
 - ``closed loop``: ``OspSystemStructure.xml`` (with the ROSCO Controller.fmu).

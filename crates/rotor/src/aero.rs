@@ -45,7 +45,9 @@
 //! with `a`, `a'`, `C_L`, `C_D` at it. [`Rotor`] solves the elements from hub to tip and, inside
 //! `[ε, π/2]`, first narrows the bracket with a guess extrapolated from the previous elements' φ
 //! and a Newton step on the previous element's residual slope: this only saves evaluations
-//! (about 6.8 per element instead of 10), the root is one of the bracket Ning's rule chose. Every bracket endpoint evaluation and every Brent step
+//! (about 6.5 per element instead of 10), the root is one of the bracket Ning's rule chose.
+//! [`Rotor::loads_warm`] starts each element from its solution at the previous evaluation
+//! instead (a co-simulation step: about 5.3). Every bracket endpoint evaluation and every Brent step
 //! counts as one residual evaluation, capped at `bem_max_iterations` per element. When no
 //! bracket holds a sign change (no BEM solution exists) or the cap is hit, the element reports
 //! `converged = false` and uses the inflow without induction (no bracket) or the best estimate
@@ -1313,13 +1315,16 @@ impl Rotor {
     /// the previous residual slope; when the operating point moved little the pair brackets the
     /// root within the tolerance and the element costs 5 residual evaluations (2 of them the
     /// bracket ends, which are cheap), otherwise Brent's method goes on from the narrowed bracket.
+    /// A Newton step longer than 0.01 rad (the operating point jumped) is not taken: that
+    /// element is solved cold, one evaluation dearer.
     /// What it does not change: the bracket ends are evaluated and Ning's rule picks the
     /// bracket exactly as in a cold evaluation, and every point only replaces the end of its
     /// sign, so the result is within `bem_tolerance` of a root in the bracket Ning's rule picks
-    /// (where that bracket holds one root, the root a cold evaluation and CCBlade find). Between
-    /// a cold and a warm evaluation of the same inputs φ differs by less than `bem_tolerance`,
-    /// the loads by the rounding of that (see `docs/rotor.md`); the result depends on `warm`
-    /// only within that bound.
+    /// (where that bracket holds one root, the root a cold evaluation and CCBlade find; where it
+    /// holds several, seen at the hub element with `hub_loss`, the one continuous with the
+    /// previous solution). Where the root is the same, a cold and a warm evaluation of the same
+    /// inputs differ in φ by less than `bem_tolerance` and in the loads by at most
+    /// `Σ |∂Q_i/∂φ| · bem_tolerance` (see `bem_tolerance`, `docs/rotor.md`).
     pub fn loads_warm(
         &self,
         inflow: &Inflow,
