@@ -20,9 +20,10 @@ runs with and without a last-value observer, and pinned to one core (``sched_set
 which libcosim's worker threads inherit) or free on every core. Printed: microseconds per
 communication step (wall clock and process CPU time), microseconds per step per FMU, the
 real-time factor (simulated s per wall s) and, for the rotor (with the observer), the residual
-evaluations per element of the last step's solve (``rotor.bem_evaluations`` / 40). libcosimpy does not expose the fixed-step
-algorithm's worker-thread count, so that cannot be varied. Nothing asserts: timings on a shared
-machine are noisy; the best of ``--repeats`` runs and the spread are printed.
+evaluations per element of the last step's solve (``rotor.bem_evaluations`` / 40). libcosimpy
+does not expose the fixed-step algorithm's worker-thread count, so that cannot be varied.
+Nothing asserts: timings on a shared machine are noisy; the best of ``--repeats`` runs and the
+spread are printed.
 """
 
 from __future__ import annotations
@@ -80,7 +81,9 @@ def floor_system(directory: pathlib.Path) -> pathlib.Path:
     """Write the trivial three-simulator system beside a copy of Rotor.fmu."""
     shutil.copy(FMU_DIR / "Rotor.fmu", directory / "Rotor.fmu")
     sims = "\n".join(TRIVIAL_ROTOR.format(name=n, h=H) for n in "abc")
-    cons = "\n".join(CONNECTION.format(a=a, av=av, b=b, bv=bv) for a, av, b, bv in FLOOR_CONNECTIONS)
+    cons = "\n".join(
+        CONNECTION.format(a=a, av=av, b=b, bv=bv) for a, av, b, bv in FLOOR_CONNECTIONS
+    )
     path = directory / "OspSystemStructure_Floor.xml"
     path.write_text(FLOOR_OSP.format(h=H, simulators=sims, connections=cons))
     return path
@@ -108,8 +111,15 @@ def run(osp: pathlib.Path, stop_time: float, **kw) -> dict:
         os.close(null)
 
 
-def _run(osp: pathlib.Path, stop_time: float, *, loop: bool, observer: bool,
-         wind_inputs: list[str], initial: dict[str, object]) -> dict:
+def _run(
+    osp: pathlib.Path,
+    stop_time: float,
+    *,
+    loop: bool,
+    observer: bool,
+    wind_inputs: list[str],
+    initial: dict[str, object],
+) -> dict:
     """One run; returns wall and CPU seconds and the rotor's residual evaluations."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -119,8 +129,10 @@ def _run(osp: pathlib.Path, stop_time: float, *, loop: bool, observer: bool,
     log_output_level(CosimLogLevel.ERROR)
     ex = CosimExecution.from_osp_config_file(str(osp))
     index = {s.name.decode(): s.index for s in ex.slave_infos()}
-    refs = {name: {v.name.decode(): v.reference for v in ex.slave_variables(i)}
-            for name, i in index.items()}
+    refs = {
+        name: {v.name.decode(): v.reference for v in ex.slave_variables(i)}
+        for name, i in index.items()
+    }
 
     def ref(path):
         comp, var = path.split(".", 1)
@@ -163,7 +175,9 @@ def _run(osp: pathlib.Path, stop_time: float, *, loop: bool, observer: bool,
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--stop-time", type=float, default=120.0, help="simulated seconds per run")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="only the one-core, no-observer runs")
@@ -174,26 +188,49 @@ def main(argv=None) -> int:
     systems = [
         ("floor (3 trivial FMUs)", floor_system(tmp), [], {}),
         ("open loop", FMU_DIR / "OspSystemStructure_OpenLoop.xml", ["rotor.v"], {}),
-        ("open loop, cold BEM", FMU_DIR / "OspSystemStructure_OpenLoop.xml", ["rotor.v"],
-         {"rotor.warm_start": False}),
+        (
+            "open loop, cold BEM",
+            FMU_DIR / "OspSystemStructure_OpenLoop.xml",
+            ["rotor.v"],
+            {"rotor.warm_start": False},
+        ),
     ]
     if (FMU_DIR / "OspSystemStructure.xml").exists() and (FMU_DIR / "Controller.fmu").exists():
-        systems.append(("closed loop (ROSCO)", FMU_DIR / "OspSystemStructure.xml",
-                        ["rotor.v", "controller.v_wind"], {"gearbox.omega_rotor_start": 1.9}))
+        systems.append(
+            (
+                "closed loop (ROSCO)",
+                FMU_DIR / "OspSystemStructure.xml",
+                ["rotor.v", "controller.v_wind"],
+                {"gearbox.omega_rotor_start": 1.9},
+            )
+        )
     all_cores = os.sched_getaffinity(0)
     one_core = {min(all_cores)}
-    print(f"libcosim, h = {H * 1e3:.0f} ms, {a.stop_time:.0f} s simulated per run, best of "
-          f"{a.repeats} (spread in brackets); load average {os.getloadavg()[0]:.1f} on "
-          f"{len(all_cores)} cores")
-    print(f"{'system':24} {'drive':14} {'observer':8} {'cores':5} {'us/step wall':>14} "
-          f"{'us/step CPU':>12} {'us/step/FMU':>12} {'RTF':>8} {'evals/elem':>10}")
+    print(
+        f"libcosim, h = {H * 1e3:.0f} ms, {a.stop_time:.0f} s simulated per run, best of "
+        f"{a.repeats} (spread in brackets); load average {os.getloadavg()[0]:.1f} on "
+        f"{len(all_cores)} cores"
+    )
+    print(
+        f"{'system':24} {'drive':14} {'observer':8} {'cores':5} {'us/step wall':>14} "
+        f"{'us/step CPU':>12} {'us/step/FMU':>12} {'RTF':>8} {'evals/elem':>10}"
+    )
     for name, osp, winds, initial in systems:
         for loop in (False, True):
-            for observer in ((False,) if a.quick else (False, True)):
-                for cores in ((one_core,) if a.quick else (one_core, all_cores)):
+            for observer in (False,) if a.quick else (False, True):
+                for cores in (one_core,) if a.quick else (one_core, all_cores):
                     os.sched_setaffinity(0, cores)
-                    runs = [run(osp, a.stop_time, loop=loop, observer=observer,
-                                wind_inputs=winds, initial=initial) for _ in range(a.repeats)]
+                    runs = [
+                        run(
+                            osp,
+                            a.stop_time,
+                            loop=loop,
+                            observer=observer,
+                            wind_inputs=winds,
+                            initial=initial,
+                        )
+                        for _ in range(a.repeats)
+                    ]
                     os.sched_setaffinity(0, all_cores)
                     best = min(runs, key=lambda r: r["wall"])
                     walls = [r["wall"] for r in runs]
@@ -203,9 +240,12 @@ def main(argv=None) -> int:
                     rtf = a.stop_time / best["wall"]
                     ev = f"{best['evals']:.2f}" if best["evals"] else "-"
                     drive = "step() + wind" if loop else "simulate_until"
-                    print(f"{name:24} {drive:14} {'yes' if observer else 'no':8} {len(cores):5} "
-                          f"{us:8.1f} ({spread:4.1f}) {us_cpu:12.1f} {us / best['fmus']:12.1f} "
-                          f"{rtf:8.0f} {ev:>10}", flush=True)
+                    print(
+                        f"{name:24} {drive:14} {'yes' if observer else 'no':8} {len(cores):5} "
+                        f"{us:8.1f} ({spread:4.1f}) {us_cpu:12.1f} {us / best['fmus']:12.1f} "
+                        f"{rtf:8.0f} {ev:>10}",
+                        flush=True,
+                    )
     shutil.rmtree(tmp, ignore_errors=True)
     return 0
 
