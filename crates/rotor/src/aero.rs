@@ -750,6 +750,7 @@ impl Station {
     }
 
     /// Prandtl's `F = F_tip F_hub` at `|sin φ|`.
+    #[inline(always)]
     fn loss(&self, abs_sin: f64) -> f64 {
         let factor = |f: f64| {
             if f > 0.0 && f < LOSS_EXPONENT_NEGLIGIBLE * abs_sin {
@@ -762,6 +763,7 @@ impl Station {
     }
 
     /// Ning's residual at `phi` given its sine, cosine and loss factor (module docs).
+    #[inline(always)]
     fn residual_at(
         &self,
         polar: &Polar,
@@ -801,6 +803,7 @@ impl Station {
     /// Ning's residual at any `phi`; its sine and cosine from `anchor` (the last point whose
     /// trigonometry was computed directly) when it is near ([`sincos_near`]), directly
     /// otherwise, which then becomes the anchor.
+    #[inline(always)]
     fn residual(
         &self,
         polar: &Polar,
