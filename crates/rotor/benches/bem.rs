@@ -1,7 +1,9 @@
 //! Figures of the BEM rotor: µs per rotor evaluation and residual evaluations per element,
 //! cold (a first evaluation: [`Rotor::loads`]) and warm (a step of a co-simulation:
 //! [`Rotor::loads_warm`] along an input trajectory sampled every 10 ms).
-//! Run with `cargo bench -p rotor --bench bem`. Prints figures; asserts nothing on time.
+//! Run with `cargo bench -p rotor --bench bem` (`BEM_TOLERANCE=1e-8` to try another
+//! `bem_tolerance`, `BEM_BENCH_SCALE=100` for fewer repetitions, e.g. under callgrind).
+//! Prints figures; asserts nothing on time.
 //! Wall clock and on-CPU time are both printed: on a shared machine the first counts the time
 //! other processes hold the core, the second does not (it still feels their cache traffic).
 
