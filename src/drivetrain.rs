@@ -1,6 +1,6 @@
 //! A running drive-train simulation: parameters, assembled model, state and inputs.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::fmt;
 use std::sync::Arc;
 
@@ -9,7 +9,7 @@ use nalgebra::DVector;
 use crate::model::chain::Chain;
 use crate::model::geometry::Ratios;
 use crate::model::params::{ParameterError, Parameters, SolverKind};
-use crate::model::system::{Output, Outputs, StateSpace};
+use crate::model::system::{Output, Outputs, StateSpace, N_OUTPUTS};
 use crate::solver::exact::{self, DiscretisationCache};
 use crate::solver::kernel::Kernel;
 use crate::solver::modal::{ModalBasis, ModalCache};
@@ -106,6 +106,13 @@ pub struct Drivetrain {
     time: f64,
     modal_cache: ModalCache,
     cache: DiscretisationCache,
+    /// The kernel the output equation runs on (the modal steps run on their basis's kernel;
+    /// [`Drivetrain::set_kernel`] sets both).
+    kernel: Kernel,
+    /// y = C x + D u of the present state and inputs once [`Drivetrain::outputs`] computed it,
+    /// `None` after any change of either: an importer's gets between two steps evaluate the
+    /// output equation once, however many values they read.
+    outputs: Cell<Option<[f64; N_OUTPUTS]>>,
 }
 
 /// The model of one parameter set: chain, state space, step limits and modal basis.
@@ -252,6 +259,8 @@ impl Drivetrain {
             time: 0.0,
             modal_cache: ModalCache::new(),
             cache: DiscretisationCache::new(),
+            kernel: Kernel::detect(),
+            outputs: Cell::new(None),
         };
         sim.z[nx] = u[0];
         sim.z[nx + 1] = u[1];
@@ -271,6 +280,7 @@ impl Drivetrain {
                 .quasi_static_state(&load, theta_rotor, self.params.omega_rotor_start);
         let nx = self.model.system.states();
         self.z.rows_mut(0, nx).copy_from(&x);
+        self.outputs.set(None);
     }
 
     /// The parameters in use.
@@ -332,13 +342,17 @@ impl Drivetrain {
             )));
         }
         self.z.rows_mut(0, nx).copy_from_slice(x);
+        self.outputs.set(None);
         Ok(())
     }
 
     /// Present inputs (Q1, Q2) [N·m].
+    #[inline]
     pub fn inputs(&self) -> [f64; 2] {
-        let nx = self.model.system.states();
-        [self.z[nx], self.z[nx + 1]]
+        // z = [x, u, u̇]: the inputs are the four entries after the state.
+        let z = self.z.as_slice();
+        let nx = z.len() - 4;
+        [z[nx], z[nx + 1]]
     }
 
     /// Present input slopes (dQ1/dt, dQ2/dt) [N·m/s].
@@ -354,6 +368,26 @@ impl Drivetrain {
         let nx = self.model.system.states();
         self.z[nx] = q1;
         self.z[nx + 1] = q2;
+        self.outputs.set(None);
+        Ok(())
+    }
+
+    /// Set input `index` (0: Q1, 1: Q2) [N·m] to `value` and its slope to 0, so that it holds
+    /// until a slope is set again (what an importer's `fmi2SetReal` of an input means); the
+    /// other input and its slope are left as they are.
+    #[inline]
+    pub fn set_input(&mut self, index: usize, value: f64) -> Result<(), Error> {
+        const NAMES: [&str; 2] = ["Q1", "Q2"];
+        if index >= NAMES.len() {
+            return Err(input_index_error(index));
+        }
+        check_input(NAMES[index], value)?;
+        // z = [x, u, u̇]: the inputs are the four entries after the state.
+        let z = self.z.as_mut_slice();
+        let nx = z.len() - 4;
+        z[nx + index] = value;
+        z[nx + 2 + index] = 0.0;
+        self.outputs.set(None);
         Ok(())
     }
 
@@ -421,6 +455,7 @@ impl Drivetrain {
         self.z.as_mut_slice()[..nx].copy_from_slice(self.scratch.as_slice());
         self.z[nx] = u_end[0];
         self.z[nx + 1] = u_end[1];
+        self.outputs.set(None);
         self.time += h;
         Ok(())
     }
@@ -447,22 +482,21 @@ impl Drivetrain {
         self.model.modal.as_ref()
     }
 
-    /// The kernel the modal steps run on.
+    /// The kernel the modal steps and the output equation run on.
     pub fn kernel(&self) -> Kernel {
-        self.model
-            .modal
-            .as_ref()
-            .map_or(Kernel::PORTABLE, |b| b.kernel())
+        self.kernel
     }
 
-    /// Run the modal steps on `kernel` (results are bit-identical on every kernel; this is for
-    /// tests and benchmarks).
+    /// Run the modal steps and the output equation on `kernel` (results are bit-identical on
+    /// every kernel; this is for tests and benchmarks).
     pub fn set_kernel(&mut self, kernel: Kernel) {
-        if self.kernel() != kernel {
+        let basis_kernel = self.model.modal.as_ref().map(|b| b.kernel());
+        if basis_kernel.is_some_and(|k| k != kernel) {
             if let Some(basis) = Arc::make_mut(&mut self.model).modal.as_mut() {
                 basis.set_kernel(kernel);
             }
         }
+        self.kernel = kernel;
     }
 
     /// Number of RK4 sub-steps a step of `h` takes.
@@ -472,13 +506,26 @@ impl Drivetrain {
 
     /// All outputs now.
     pub fn outputs(&self) -> Outputs {
-        let nx = self.model.system.states();
-        self.model
-            .system
-            .outputs(&self.z.as_slice()[..nx], &self.inputs())
+        Outputs::from_array(self.output_values())
     }
 
-    /// One output now.
+    /// All outputs now, in [`Output`] order: y = C x + D u on the kernel of
+    /// [`Drivetrain::kernel`], evaluated once after each change of the state or the inputs and
+    /// then served from that evaluation. Each equals [`Drivetrain::output`] bit for bit.
+    #[inline]
+    pub fn output_values(&self) -> [f64; N_OUTPUTS] {
+        if let Some(y) = self.outputs.get() {
+            return y;
+        }
+        let nx = self.model.system.states();
+        let (z, u) = (self.z.as_slice(), self.inputs());
+        let y = self.model.system.outputs_on(self.kernel, &z[..nx], &u);
+        self.outputs.set(Some(y));
+        y
+    }
+
+    /// One output now, evaluated on its own (its row of C and D, summed in index order): the
+    /// reference the output array of [`Drivetrain::output_values`] equals bit for bit.
     pub fn output(&self, which: Output) -> f64 {
         let nx = self.model.system.states();
         self.model
@@ -511,10 +558,18 @@ pub const INPUT_LIMIT: f64 = 1e12;
 /// Largest magnitude of a state entry (angles, speeds) a step may produce.
 pub const STATE_LIMIT: f64 = 1e100;
 
+#[inline]
 fn check_input(name: &'static str, value: f64) -> Result<(), Error> {
     if value.abs() <= INPUT_LIMIT {
         Ok(())
     } else {
         Err(Error::Input { name, value })
     }
+}
+
+#[cold]
+fn input_index_error(index: usize) -> Error {
+    Error::State(format!(
+        "input index {index}: the inputs are 0 (Q1) and 1 (Q2)"
+    ))
 }

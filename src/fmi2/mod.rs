@@ -11,7 +11,7 @@ use fmi_layer::table::{ContinuousState, DefaultExperiment, ModelInfo, Variable};
 use fmi_layer::{Model, ModelError, ModelResult};
 
 use crate::model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
-use crate::model::system::Output;
+use crate::model::system::{Output, N_OUTPUTS};
 use crate::Drivetrain;
 use table::Var;
 
@@ -123,12 +123,40 @@ fn output_of(var: Var) -> Option<Output> {
     })
 }
 
+/// Slots of the communication step's variables ([`Model::real_slot`]): the inputs Q1, Q2 at
+/// 0 and 1, then the outputs in [`Output`] order from [`OUTPUT_SLOT`] on.
+const OUTPUT_SLOT: u16 = 2;
+
+/// The slot of a variable, if it is an input or an output.
+fn slot_of(var: Var) -> Option<u16> {
+    match var {
+        Var::Q1 => Some(0),
+        Var::Q2 => Some(1),
+        _ => output_of(var).map(|o| OUTPUT_SLOT + o as u16),
+    }
+}
+
 fn param_error(e: ParameterError) -> ModelError {
     ModelError::error(e.to_string())
 }
 
 fn sim_error(e: crate::Error) -> ModelError {
     ModelError::error(e.to_string())
+}
+
+#[cold]
+fn unknown_slot_or_value(slot: u16, value: f64) -> ModelError {
+    if usize::from(slot) >= usize::from(OUTPUT_SLOT) + Output::ALL.len() {
+        ModelError::error(format!("slot {slot} is not a variable of Gearbox"))
+    } else if slot >= OUTPUT_SLOT {
+        ModelError::error(format!("slot {slot} is an output of Gearbox, not an input"))
+    } else {
+        ModelError::error(format!(
+            "{} = {value} must be finite and within ±{:e} N.m",
+            ["Q1", "Q2"][usize::from(slot)],
+            crate::drivetrain::INPUT_LIMIT
+        ))
+    }
 }
 
 fn unknown_vr(vr: u32) -> ModelError {
@@ -359,7 +387,7 @@ impl Model for GearboxFmu {
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
         // Several outputs of a running model: evaluate them together, once.
         if let (Some(sim), true) = (&self.sim, vrs.len() > 2) {
-            let y = sim.outputs().as_array();
+            let y = sim.output_values();
             for (o, &vr) in out.iter_mut().zip(vrs) {
                 *o = match Var::from_vr(vr).and_then(output_of) {
                     Some(which) => y[which as usize],
@@ -430,6 +458,54 @@ impl Model for GearboxFmu {
         sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
         if du != ramping {
             sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+        }
+        Ok(())
+    }
+
+    fn real_slot(vr: u32) -> Option<u16> {
+        Var::from_vr(vr).and_then(slot_of)
+    }
+
+    /// Inputs by slot (0: Q1, 1: Q2) straight into the running model; before initialization,
+    /// as [`Model::set_inputs`].
+    fn set_input_slots(&mut self, vrs: &[u32], slots: &[u16], values: &[f64]) -> ModelResult<()> {
+        let Some(sim) = &mut self.sim else {
+            return self.set_inputs(vrs, values);
+        };
+        // The layer checked the values against the table's bounds, which are the model's own
+        // (±INPUT_LIMIT); they are checked once more here, all before any is applied.
+        let ok = slots.iter().zip(values).fold(true, |ok, (&slot, &x)| {
+            ok & (slot < OUTPUT_SLOT) & (x.abs() <= crate::drivetrain::INPUT_LIMIT)
+        });
+        if !ok {
+            let bad = slots.iter().zip(values).find(|&(&slot, &x)| {
+                slot >= OUTPUT_SLOT || !(x.abs() <= crate::drivetrain::INPUT_LIMIT)
+            });
+            let (&slot, &x) = bad.unwrap_or((&0, &f64::NAN));
+            return Err(unknown_slot_or_value(slot, x));
+        }
+        for (&slot, &x) in slots.iter().zip(values) {
+            sim.set_input(usize::from(slot), x).map_err(sim_error)?;
+        }
+        Ok(())
+    }
+
+    /// Inputs and outputs by slot; the outputs from the one evaluation of y = C x + D u the
+    /// running model keeps until its state or inputs change. Before initialization, as
+    /// [`Model::get_reals`].
+    fn get_slots(&self, vrs: &[u32], slots: &[u16], out: &mut [f64]) -> ModelResult<()> {
+        let Some(sim) = &self.sim else {
+            return self.get_reals(vrs, out);
+        };
+        let (u, y) = (sim.inputs(), sim.output_values());
+        let mut all = [0.0; OUTPUT_SLOT as usize + N_OUTPUTS];
+        all[..OUTPUT_SLOT as usize].copy_from_slice(&u);
+        all[OUTPUT_SLOT as usize..].copy_from_slice(&y);
+        for (o, &slot) in out.iter_mut().zip(slots) {
+            match all.get(usize::from(slot)) {
+                Some(&v) => *o = v,
+                None => return Err(unknown_slot_or_value(slot, f64::NAN)),
+            }
         }
         Ok(())
     }

@@ -11,6 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use super::chain::Chain;
 use super::modal;
 use super::params::ParameterError;
+use crate::solver::kernel::Kernel;
 
 /// Largest natural angular frequency the model accepts [rad/s] (1.6e8 Hz): beyond it the
 /// inertias are too small or the stiffnesses too large for double precision to resolve.
@@ -37,6 +38,10 @@ pub enum Output {
 
 /// Number of outputs.
 pub const N_OUTPUTS: usize = 7;
+
+/// Rows of the padded output map: [`N_OUTPUTS`] rounded up to whole 4-wide vectors, so that
+/// each column of C is two AVX2 vectors (four SSE2 ones); the padding row is zero.
+const OUTPUT_LANES: usize = 8;
 
 impl Output {
     /// All outputs in order.
@@ -71,6 +76,19 @@ pub struct Outputs {
 }
 
 impl Outputs {
+    /// The outputs from an array in [`Output`] order.
+    pub fn from_array(y: [f64; N_OUTPUTS]) -> Self {
+        Self {
+            delta: y[0],
+            delta_sync: y[1],
+            delta_vib: y[2],
+            m: y[3],
+            alpha_sun: y[4],
+            omega_rotor: y[5],
+            omega_gen: y[6],
+        }
+    }
+
     /// Outputs in [`Output`] order.
     pub fn as_array(&self) -> [f64; N_OUTPUTS] {
         [
@@ -106,12 +124,47 @@ pub struct StateSpace {
     pub d: DMatrix<f64>,
     /// Cᵀ (2n × outputs): column r is output r's row of C, contiguous in memory.
     c_rows: DMatrix<f64>,
+    /// C column by column, each padded to [`OUTPUT_LANES`] rows: the layout
+    /// [`StateSpace::outputs_on`] runs the seven sums side by side in.
+    c_lanes: Vec<[f64; OUTPUT_LANES]>,
+    /// D column by column (one per input), padded like `c_lanes`.
+    d_lanes: [[f64; OUTPUT_LANES]; 2],
     /// Quasi-static deflection per unit input: q_static = S u (with q_static\[0\] = 0), n × 2.
     pub quasi_static: DMatrix<f64>,
     /// Natural frequencies (eq. 25) [Hz], ascending, the rigid-body 0 first.
     pub natural_frequencies_hz: Vec<f64>,
     /// Rigid shape s.
     pub shape: DVector<f64>,
+}
+
+/// The output equation y = C x + D u over the padded columns of C and D (`c[k]` is column k,
+/// `d[j]` input j's column), every output's sum in index order from the first product
+/// (c_0 x_0 + c_1 x_1 + … + d_0 u_0 + d_1 u_1), all lanes side by side (δ_vib's lane too, which
+/// the caller replaces by δ − δ_sync). `#[inline(always)]` so that [`Kernel::run`] compiles it
+/// for each kernel.
+#[inline(always)]
+fn output_map(
+    c: &[[f64; OUTPUT_LANES]],
+    d: &[[f64; OUTPUT_LANES]; 2],
+    x: &[f64],
+    u: &[f64; 2],
+) -> [f64; OUTPUT_LANES] {
+    let mut y = [0.0; OUTPUT_LANES];
+    let mut columns = c.iter().zip(x);
+    if let Some((col, &xk)) = columns.next() {
+        for (yr, c) in y.iter_mut().zip(col) {
+            *yr = c * xk;
+        }
+    }
+    for (col, &xk) in columns {
+        for (yr, c) in y.iter_mut().zip(col) {
+            *yr += c * xk;
+        }
+    }
+    for ((yr, d0), d1) in y.iter_mut().zip(&d[0]).zip(&d[1]) {
+        *yr = *yr + d0 * u[0] + d1 * u[1];
+    }
+    y
 }
 
 /// Row vector Tᵀ f of a functional f over θ, given that f·s = `along_shape` exactly.
@@ -206,6 +259,13 @@ impl StateSpace {
 
         let natural_frequencies_hz = modal::natural_frequencies_hz(&mass, &stiffness);
         let c_rows = c.transpose();
+        let lanes = |col: nalgebra::DVectorView<'_, f64>| {
+            let mut lane = [0.0; OUTPUT_LANES];
+            lane[..N_OUTPUTS].copy_from_slice(col.as_slice());
+            lane
+        };
+        let c_lanes = (0..2 * n).map(|k| lanes(c.column(k))).collect();
+        let d_lanes = [lanes(d.column(0)), lanes(d.column(1))];
         let f_max = natural_frequencies_hz.last().copied().unwrap_or(0.0);
         let finite = [&a, &b, &c, &d, &quasi_static]
             .iter()
@@ -230,6 +290,8 @@ impl StateSpace {
             c,
             d,
             c_rows,
+            c_lanes,
+            d_lanes,
             quasi_static,
             natural_frequencies_hz,
             shape: s.clone(),
@@ -246,41 +308,25 @@ impl StateSpace {
         self.natural_frequencies_hz.last().copied().unwrap_or(0.0) * 2.0 * std::f64::consts::PI
     }
 
-    /// All outputs for state `x` (2n entries) and inputs `u`, in one pass over the rows of C;
-    /// each equals [`StateSpace::output`] bit for bit (the same sums in the same order).
+    /// All outputs for state `x` (2n entries) and inputs `u`, in one pass over the columns of
+    /// C, on the portable kernel; each equals [`StateSpace::output`] bit for bit (the same sums
+    /// in the same order).
     pub fn outputs(&self, x: &[f64], u: &[f64; 2]) -> Outputs {
-        // Column by column of C (column-major: column k holds every output's coefficient of
-        // x_k), so the seven sums run side by side; each still adds its terms in index order.
-        let mut y = [0.0; N_OUTPUTS];
-        let mut columns = self.c.as_slice().chunks_exact(N_OUTPUTS).zip(x);
-        if let Some((col, &xk)) = columns.next() {
-            for (yr, c) in y.iter_mut().zip(col) {
-                *yr = c * xk;
-            }
-        }
-        for (col, &xk) in columns {
-            for (yr, c) in y.iter_mut().zip(col) {
-                *yr += c * xk;
-            }
-        }
-        for (r, yr) in y.iter_mut().enumerate() {
-            *yr = *yr + self.d[(r, 0)] * u[0] + self.d[(r, 1)] * u[1];
-        }
-        let (vib, delta, sync) = (
-            Output::DeltaVib as usize,
-            Output::Delta as usize,
-            Output::DeltaSync as usize,
-        );
-        y[vib] = y[delta] - y[sync];
-        Outputs {
-            delta: y[0],
-            delta_sync: y[1],
-            delta_vib: y[2],
-            m: y[3],
-            alpha_sun: y[4],
-            omega_rotor: y[5],
-            omega_gen: y[6],
-        }
+        Outputs::from_array(self.outputs_on(Kernel::PORTABLE, x, u))
+    }
+
+    /// y = C x + D u, every output at once, in [`Output`] order, computed on `kernel`: the seven
+    /// sums run side by side (one SIMD lane each, column by column of C) and each adds its terms
+    /// in index order from the first product, then D's two, without fused multiply-add, so the
+    /// result equals [`StateSpace::output`] bit for bit on every kernel (`tests/kernels.rs`).
+    pub fn outputs_on(&self, kernel: Kernel, x: &[f64], u: &[f64; 2]) -> [f64; N_OUTPUTS] {
+        let y = kernel.run(|| output_map(&self.c_lanes, &self.d_lanes, x, u));
+        let mut out = [0.0; N_OUTPUTS];
+        out.copy_from_slice(&y[..N_OUTPUTS]);
+        // δ_vib is defined as δ − δ_sync: computed so, the parts add up exactly.
+        out[Output::DeltaVib as usize] =
+            out[Output::Delta as usize] - out[Output::DeltaSync as usize];
+        out
     }
 
     /// One output for state `x` (2n entries) and inputs `u`: y = C x + D u, summed in index

@@ -87,6 +87,7 @@ pub unsafe fn with_instance<M: Model>(
 ///
 /// # Safety
 /// A non-NULL `p` points to `n` initialized elements valid for the returned lifetime.
+#[inline]
 pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
@@ -101,6 +102,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> FmiResult<&'a [
 ///
 /// # Safety
 /// A non-NULL `p` points to `n` writable elements, not aliased elsewhere during the call.
+#[inline]
 pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
@@ -111,21 +113,30 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> FmiResult<&'a
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
+/// A C array of `n` elements at `p` is usable: not NULL, aligned, and of a size that fits
+/// `isize`. The test is inline (it runs for every array of every call); the message is not.
+#[inline]
 fn check_array<T>(p: *const T, n: usize, what: &str) -> FmiResult {
-    if p.is_null() {
-        return Err(FmiError::error(format!(
-            "{what} is NULL but its length is {n}"
-        )));
-    }
-    if (p as usize) % std::mem::align_of::<T>() != 0 {
-        return Err(FmiError::error(format!("{what} = {p:p} is not aligned")));
-    }
-    if n.checked_mul(std::mem::size_of::<T>())
-        .is_none_or(|b| b > isize::MAX as usize)
-    {
-        return Err(FmiError::error(format!("{what}: length {n} is too large")));
+    let misaligned = (p as usize) % std::mem::align_of::<T>() != 0;
+    let too_large = n
+        .checked_mul(std::mem::size_of::<T>())
+        .is_none_or(|b| b > isize::MAX as usize);
+    if p.is_null() || misaligned || too_large {
+        return Err(array_error(p, n, what));
     }
     Ok(())
+}
+
+#[cold]
+#[inline(never)]
+fn array_error<T>(p: *const T, n: usize, what: &str) -> FmiError {
+    if p.is_null() {
+        FmiError::error(format!("{what} is NULL but its length is {n}"))
+    } else if (p as usize) % std::mem::align_of::<T>() != 0 {
+        FmiError::error(format!("{what} = {p:p} is not aligned"))
+    } else {
+        FmiError::error(format!("{what}: length {n} is too large"))
+    }
 }
 
 /// A reference to a single output value; NULL is an error.

@@ -311,6 +311,62 @@ pub enum Func {
 }
 
 impl Func {
+    /// Every function, in declaration order: `Func::ALL[f as usize] == f`.
+    pub const ALL: [Func; 52] = [
+        Func::SetDebugLogging,
+        Func::Instantiate,
+        Func::FreeInstance,
+        Func::SetupExperiment,
+        Func::EnterInitializationMode,
+        Func::ExitInitializationMode,
+        Func::Terminate,
+        Func::Reset,
+        Func::GetReal,
+        Func::GetInteger,
+        Func::GetBoolean,
+        Func::GetString,
+        Func::SetReal,
+        Func::SetInteger,
+        Func::SetBoolean,
+        Func::SetString,
+        Func::GetFMUstate,
+        Func::SetFMUstate,
+        Func::FreeFMUstate,
+        Func::SerializedFMUstateSize,
+        Func::SerializeFMUstate,
+        Func::DeSerializeFMUstate,
+        Func::GetDirectionalDerivative,
+        Func::SetRealInputDerivatives,
+        Func::GetRealOutputDerivatives,
+        Func::DoStep,
+        Func::CancelStep,
+        Func::GetStatus,
+        Func::GetRealStatus,
+        Func::GetIntegerStatus,
+        Func::GetBooleanStatus,
+        Func::GetStringStatus,
+        Func::EnterEventMode,
+        Func::NewDiscreteStates,
+        Func::EnterContinuousTimeMode,
+        Func::CompletedIntegratorStep,
+        Func::SetTime,
+        Func::SetContinuousStates,
+        Func::GetDerivatives,
+        Func::GetEventIndicators,
+        Func::GetContinuousStates,
+        Func::GetNominalsOfContinuousStates,
+        Func::EnterStepMode,
+        Func::GetNumberOfContinuousStates,
+        Func::GetNumberOfEventIndicators,
+        Func::GetVariableDependencies,
+        Func::GetAdjointDerivative,
+        Func::EnterConfigurationMode,
+        Func::ExitConfigurationMode,
+        Func::EvaluateDiscreteStates,
+        Func::OtherType,
+        Func::Unsupported,
+    ];
+
     /// The FMI 2.0 C name of the function, e.g. `fmi2DoStep`.
     pub fn name(self) -> &'static str {
         self.name_in(Interface::Fmi2Cs)
@@ -422,6 +478,7 @@ impl Func {
     /// The states in which the function may be called by an instance of `iface`; 0 where the
     /// function does not belong to the interface (a Co-Simulation function called on a Model
     /// Exchange instance, or the reverse).
+    #[inline]
     pub fn mask_in(self, iface: Interface) -> u32 {
         match iface {
             Interface::Fmi2Cs => self.mask_fmi2_cs(),
@@ -431,6 +488,7 @@ impl Func {
         }
     }
 
+    #[inline]
     fn mask_fmi2_cs(self) -> u32 {
         match self {
             Func::SetDebugLogging => ALIVE,
@@ -469,6 +527,7 @@ impl Func {
     }
 
     /// FMI 2.0 section 3.2.3 (the Model Exchange state machine).
+    #[inline]
     fn mask_fmi2_me(self) -> u32 {
         match self {
             Func::SetDebugLogging | Func::FreeInstance | Func::Reset => ALIVE,
@@ -504,6 +563,7 @@ impl Func {
 
     /// FMI 3.0 sections 3.2 (Model Exchange) and 4.2 (Co-Simulation); the FMU has no
     /// structural parameters, clocks or event indicators.
+    #[inline]
     fn mask_fmi3(self, me: bool) -> u32 {
         let readable = READABLE & !STEP_FAILED & !STEP_CANCELED;
         let common = match self {
@@ -657,20 +717,33 @@ impl VrIndex {
 const VERDICT_MAX: usize = 16;
 
 /// A value-reference list that passed the per-variable checks of a get or set of Reals (known,
-/// of type Real, readable or settable in `state`), with the table rows it named. An importer
-/// passes the same list on every communication step; while the list and the state are the same,
-/// the verdict stands and only the checks on the values themselves are repeated.
+/// of type Real, readable or settable in `state`), with what those checks found: the table row
+/// of each variable, the model's slot of each ([`Model::real_slot`]) and, for a set, the bounds
+/// each value must lie within. An importer passes the same list on every communication step;
+/// while the list and the state are the same, the verdict stands: the per-variable checks are
+/// not repeated, only the checks on the values themselves (finite, within min/max, against the
+/// bounds kept here, which are the table's), and the model gets slots, not value references.
 #[derive(Debug, Clone, Copy)]
 struct Verdict {
     state: FmiState,
     len: usize,
     vrs: [u32; VERDICT_MAX],
     rows: [u32; VERDICT_MAX],
+    /// `Model::real_slot` of each variable; meaningful when `slotted`.
+    slots: [u16; VERDICT_MAX],
+    /// Every variable has a slot.
+    slotted: bool,
+    /// Every variable is an input (a set may then go in place, without a copy of the model).
     only_inputs: bool,
+    /// A set's bounds: the table's min (−∞ where it has none) and max (+∞).
+    min: [f64; VERDICT_MAX],
+    max: [f64; VERDICT_MAX],
 }
 
 impl Verdict {
-    fn new(state: FmiState, vrs: &[u32], rows: impl Iterator<Item = usize>) -> Option<Verdict> {
+    /// The verdict on `vrs` (every one a Real of the table, already checked) in `state`;
+    /// `None` for a list longer than [`VERDICT_MAX`].
+    fn new<M: Model>(state: FmiState, vrs: &[u32], index: &VrIndex) -> Option<Verdict> {
         if vrs.len() > VERDICT_MAX {
             return None;
         }
@@ -679,17 +752,54 @@ impl Verdict {
             len: vrs.len(),
             vrs: [0; VERDICT_MAX],
             rows: [0; VERDICT_MAX],
-            only_inputs: false,
+            slots: [0; VERDICT_MAX],
+            slotted: true,
+            only_inputs: true,
+            min: [f64::NEG_INFINITY; VERDICT_MAX],
+            max: [f64::INFINITY; VERDICT_MAX],
         };
         v.vrs[..vrs.len()].copy_from_slice(vrs);
-        for (slot, row) in v.rows.iter_mut().zip(rows) {
-            *slot = row as u32;
+        for (i, &vr) in vrs.iter().enumerate() {
+            let row = index.row(vr)?;
+            let var = &M::variables()[row];
+            v.rows[i] = row as u32;
+            match M::real_slot(vr) {
+                Some(slot) => v.slots[i] = slot,
+                None => v.slotted = false,
+            }
+            v.only_inputs &= var.causality == Causality::Input;
+            if let Kind::Real { min, max, .. } = var.kind {
+                v.min[i] = min.unwrap_or(f64::NEG_INFINITY);
+                v.max[i] = max.unwrap_or(f64::INFINITY);
+            }
         }
         Some(v)
     }
 
+    /// Whether the verdict is on this list in this state. Compared without a branch per
+    /// element: the lists are short and the answer is almost always yes.
+    #[inline]
     fn holds_for(&self, state: FmiState, vrs: &[u32]) -> bool {
-        self.state == state && self.len == vrs.len() && self.vrs[..self.len] == *vrs
+        self.state == state
+            && self.len == vrs.len()
+            && self.vrs[..self.len]
+                .iter()
+                .zip(vrs)
+                .fold(0, |diff, (a, b)| diff | (a ^ b))
+                == 0
+    }
+
+    /// Whether every value is finite and within its bounds (what
+    /// [`Instance::check_real_value`] accepts), without a branch per value.
+    #[inline]
+    fn values_in_bounds(&self, values: &[f64]) -> bool {
+        values
+            .iter()
+            .zip(&self.min[..self.len])
+            .zip(&self.max[..self.len])
+            .fold(true, |ok, ((&x, &lo), &hi)| {
+                ok & x.is_finite() & (x >= lo) & (x <= hi)
+            })
     }
 }
 
@@ -701,6 +811,8 @@ pub struct Instance<M: Model> {
     /// FMI 3.0 Co-Simulation: the importer asked for Event Mode (`eventModeUsed`).
     event_mode_used: bool,
     guid: String,
+    /// `masks[f as usize]` is `f.mask_in(iface)`: the state check of every call is one lookup.
+    masks: [u32; Func::ALL.len()],
     /// Value reference → row of the table.
     index: VrIndex,
     log: LogSink,
@@ -731,6 +843,7 @@ impl<M: Model> Instance<M> {
             iface,
             event_mode_used: false,
             guid: guid::<M>(),
+            masks: Func::ALL.map(|f| f.mask_in(iface)),
             index,
             log,
             enabled,
@@ -793,6 +906,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Log a `logCalls` message built lazily.
+    #[inline]
     pub fn log_call(&self, message: impl FnOnce() -> String) {
         if self.is_enabled(Category::Calls) {
             (self.log)(Status::Ok, Category::Calls, &message());
@@ -809,20 +923,29 @@ impl<M: Model> Instance<M> {
     }
 
     /// Reject `func` unless the current state is in its mask.
+    #[inline]
     pub fn check_state(&self, func: Func) -> FmiResult {
-        let mask = func.mask_in(self.iface);
+        let mask = self.masks[func as usize];
         if mask & self.layer.state.bit() != 0 {
             Ok(())
-        } else if mask == 0 {
-            Err(FmiError::error(format!(
+        } else {
+            Err(self.state_error(mask))
+        }
+    }
+
+    /// Why a function with `mask` is refused in the current state.
+    #[cold]
+    fn state_error(&self, mask: u32) -> FmiError {
+        if mask == 0 {
+            FmiError::error(format!(
                 "not available to an instance of {}",
                 self.iface.name()
-            )))
+            ))
         } else {
-            Err(FmiError::error(format!(
+            FmiError::error(format!(
                 "illegal call sequence: called in state {:?}",
                 self.layer.state
-            )))
+            ))
         }
     }
 
@@ -995,13 +1118,10 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    #[inline]
     fn check_pairs<T>(vrs: &[u32], values: &[T]) -> FmiResult {
         if vrs.len() != values.len() {
-            return Err(FmiError::error(format!(
-                "{} value references but {} values",
-                vrs.len(),
-                values.len()
-            )));
+            return Err(pair_mismatch(vrs.len(), values.len()));
         }
         Ok(())
     }
@@ -1050,35 +1170,53 @@ impl<M: Model> Instance<M> {
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
         let state = self.layer.state;
-        let known = self
-            .get_verdict
-            .borrow()
-            .as_ref()
-            .is_some_and(|v| v.holds_for(state, vrs));
-        if !known {
-            if self.iface.is_fmi3() && vrs.len() == 1 {
-                // FMI 3.0's independent variable `time`, which the table does not hold.
-                if vrs[0] == crate::structure::time_value_reference::<M>() {
-                    out[0] = self.layer.time;
-                    return Ok(());
-                }
+        {
+            let verdict = self.get_verdict.borrow();
+            if let Some(v) = verdict.as_ref().filter(|v| v.holds_for(state, vrs)) {
+                // The list was accepted before in this state.
+                let served = if v.slotted {
+                    self.model.get_slots(vrs, &v.slots[..v.len], out)
+                } else {
+                    self.model.get_reals(vrs, out)
+                };
+                return match served {
+                    Ok(()) => Ok(()),
+                    Err(_) => self.get_each(vrs, out),
+                };
             }
-            for &vr in vrs {
-                self.check_readable(self.lookup_typed(vr, VarType::Real)?)?;
+        }
+        if self.iface.is_fmi3() && vrs.len() == 1 {
+            // FMI 3.0's independent variable `time`, which the table does not hold.
+            if vrs[0] == crate::structure::time_value_reference::<M>() {
+                out[0] = self.layer.time;
+                return Ok(());
             }
-            let rows = vrs.iter().filter_map(|&vr| self.index.row(vr));
-            *self.get_verdict.borrow_mut() = Verdict::new(state, vrs, rows);
         }
-        if self.model.get_reals(vrs, out).is_ok() {
-            return Ok(());
+        for &vr in vrs {
+            self.check_readable(self.lookup_typed(vr, VarType::Real)?)?;
         }
-        // Name the variable that failed.
+        let verdict = Verdict::new::<M>(state, vrs, &self.index);
+        let served = match &verdict {
+            Some(v) if v.slotted => self.model.get_slots(vrs, &v.slots[..v.len], out),
+            _ => self.model.get_reals(vrs, out),
+        };
+        *self.get_verdict.borrow_mut() = verdict;
+        match served {
+            Ok(()) => Ok(()),
+            Err(_) => self.get_each(vrs, out),
+        }
+    }
+
+    /// Every value of `vrs` on its own, naming the variable that fails.
+    #[cold]
+    fn get_each(&self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         for (o, &vr) in out.iter_mut().zip(vrs) {
             let v = self.lookup(vr)?;
             *o = self.model.get_real(vr).map_err(|e| with_name(v, e))?;
         }
         Ok(())
     }
+
     /// `fmi2GetInteger`.
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
@@ -1158,17 +1296,19 @@ impl<M: Model> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         Self::check_pairs(vrs, values)?;
         let state = self.layer.state;
-        if let Some(verdict) = self
+        if let Some(v) = self
             .set_verdict
             .as_ref()
             .filter(|v| v.holds_for(state, vrs))
         {
             // The list was accepted before in this state: only the values are new.
-            let vars = M::variables();
-            for (&row, &x) in verdict.rows[..verdict.len].iter().zip(values) {
-                Self::check_real_value(&vars[row as usize], x)?;
+            if !v.values_in_bounds(values) {
+                Self::check_real_values(&v.rows[..v.len], values)?;
             }
-            if verdict.only_inputs {
+            if v.slotted && v.only_inputs {
+                return Ok(self.model.set_input_slots(vrs, &v.slots[..v.len], values)?);
+            }
+            if v.only_inputs {
                 return Ok(self.model.set_inputs(vrs, values)?);
             }
             return self.apply_checked(vrs, values, false, |m, vr, x| m.set_real(vr, x));
@@ -1178,13 +1318,33 @@ impl<M: Model> Instance<M> {
             self.check_settable(v)?;
             Self::check_real_value(v, x)?;
         }
-        let rows = || vrs.iter().filter_map(|&vr| self.index.row(vr));
-        let only_inputs = rows().all(|r| M::variables()[r].causality == Causality::Input);
-        self.set_verdict = Verdict::new(state, vrs, rows()).map(|v| Verdict { only_inputs, ..v });
-        if only_inputs {
-            return Ok(self.model.set_inputs(vrs, values)?);
+        let verdict = Verdict::new::<M>(state, vrs, &self.index);
+        self.set_verdict = verdict;
+        let only_inputs = match &verdict {
+            Some(v) => v.only_inputs,
+            None => vrs.iter().all(|&vr| {
+                self.lookup(vr)
+                    .is_ok_and(|v| v.causality == Causality::Input)
+            }),
+        };
+        match verdict {
+            Some(v) if v.slotted && v.only_inputs => {
+                Ok(self.model.set_input_slots(vrs, &v.slots[..v.len], values)?)
+            }
+            _ if only_inputs => Ok(self.model.set_inputs(vrs, values)?),
+            _ => self.apply_checked(vrs, values, false, |m, vr, x| m.set_real(vr, x)),
         }
-        self.apply_checked(vrs, values, false, |m, vr, x| m.set_real(vr, x))
+    }
+
+    /// [`Instance::check_real_value`] of every value, the variables given by their table rows:
+    /// the first value refused, with its message.
+    #[cold]
+    fn check_real_values(rows: &[u32], values: &[f64]) -> FmiResult {
+        let vars = M::variables();
+        for (&row, &x) in rows.iter().zip(values) {
+            Self::check_real_value(&vars[row as usize], x)?;
+        }
+        Ok(())
     }
 
     /// A Real value for variable `v`: finite and within the table's min/max.
@@ -1762,6 +1922,11 @@ impl StatusKind {
     }
 }
 
+#[cold]
+fn pair_mismatch(vrs: usize, values: usize) -> FmiError {
+    FmiError::error(format!("{vrs} value references but {values} values"))
+}
+
 fn with_name(v: &Variable, e: ModelError) -> FmiError {
     let mut e = FmiError::from(e);
     if !e.message.contains(v.name) {
@@ -1919,4 +2084,20 @@ fn parse_snapshot<M: Model>(
             last_step,
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Func;
+
+    /// The table of masks is indexed by `Func as usize`: `Func::ALL` must list every function
+    /// once, in declaration order (a function added to the enum and not to the list shifts the
+    /// later discriminants or leaves the last one out).
+    #[test]
+    fn func_all_lists_every_function_in_order() {
+        for (i, f) in Func::ALL.iter().enumerate() {
+            assert_eq!(*f as usize, i, "{f:?} is at position {i} of Func::ALL");
+        }
+        assert_eq!(Func::ALL.len(), Func::Unsupported as usize + 1);
+    }
 }

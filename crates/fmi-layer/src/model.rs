@@ -94,6 +94,33 @@ pub trait Model: Clone + Send + 'static {
         Ok(())
     }
 
+    /// The slot of Real variable `vr` on the path of every communication step: an index the
+    /// model chooses into its own inputs and outputs, so that [`Model::set_input_slots`] and
+    /// [`Model::get_slots`] need not decode value references again. The layer asks once
+    /// per value-reference list, when it checks the list, and passes the slots with every later
+    /// call that brings the same list. `None` (the default, and for every variable that is not
+    /// an input or output) keeps the variable on [`Model::set_inputs`] and [`Model::get_reals`].
+    fn real_slot(vr: u32) -> Option<u16> {
+        let _ = vr;
+        None
+    }
+
+    /// Set Real inputs by slot: `slots[i]` is [`Model::real_slot`] of input `vrs[i]`, every
+    /// value finite and within the table's bounds. Like [`Model::set_inputs`] (its default), it
+    /// must not fail for such values.
+    fn set_input_slots(&mut self, vrs: &[u32], slots: &[u16], values: &[f64]) -> ModelResult<()> {
+        let _ = slots;
+        self.set_inputs(vrs, values)
+    }
+
+    /// Read Real variables by slot: `out[i]` for `vrs[i]`, whose slot is `slots[i]` (each a
+    /// Real of the table that may be read now). The values must equal what
+    /// [`Model::get_real`] returns; the default is [`Model::get_reals`].
+    fn get_slots(&self, vrs: &[u32], slots: &[u16], out: &mut [f64]) -> ModelResult<()> {
+        let _ = slots;
+        self.get_reals(vrs, out)
+    }
+
     /// Value of an Integer variable.
     fn get_integer(&self, vr: u32) -> ModelResult<i32> {
         Err(ModelError::error(format!(
