@@ -9,7 +9,7 @@ use nalgebra::DVector;
 use crate::model::chain::Chain;
 use crate::model::geometry::Ratios;
 use crate::model::params::{ParameterError, Parameters, SolverKind};
-use crate::model::system::{Output, Outputs, StateSpace, N_OUTPUTS};
+use crate::model::system::{Output, Outputs, StatePart, StateSpace, N_OUTPUTS};
 use crate::solver::exact::{self, DiscretisationCache};
 use crate::solver::kernel::Kernel;
 use crate::solver::modal::{ModalBasis, ModalCache};
@@ -109,10 +109,10 @@ pub struct Drivetrain {
     /// The kernel the output equation runs on (the modal steps run on their basis's kernel;
     /// [`Drivetrain::set_kernel`] sets both).
     kernel: Kernel,
-    /// y = C x + D u of the present state and inputs once [`Drivetrain::outputs`] computed it,
-    /// `None` after any change of either: an importer's gets between two steps evaluate the
-    /// output equation once, however many values they read.
-    outputs: Cell<Option<[f64; N_OUTPUTS]>>,
+    /// The state part C x of the outputs of the present state once computed, `None` after any
+    /// change of the state: the outputs between two steps take one evaluation of C x, however
+    /// many values are read and inputs set.
+    state_part: Cell<Option<StatePart>>,
 }
 
 /// The model of one parameter set: chain, state space, step limits and modal basis.
@@ -260,7 +260,7 @@ impl Drivetrain {
             modal_cache: ModalCache::new(),
             cache: DiscretisationCache::new(),
             kernel: Kernel::detect(),
-            outputs: Cell::new(None),
+            state_part: Cell::new(None),
         };
         sim.z[nx] = u[0];
         sim.z[nx + 1] = u[1];
@@ -280,7 +280,7 @@ impl Drivetrain {
                 .quasi_static_state(&load, theta_rotor, self.params.omega_rotor_start);
         let nx = self.model.system.states();
         self.z.rows_mut(0, nx).copy_from(&x);
-        self.outputs.set(None);
+        self.state_part.set(None);
     }
 
     /// The parameters in use.
@@ -342,7 +342,7 @@ impl Drivetrain {
             )));
         }
         self.z.rows_mut(0, nx).copy_from_slice(x);
-        self.outputs.set(None);
+        self.state_part.set(None);
         Ok(())
     }
 
@@ -356,9 +356,11 @@ impl Drivetrain {
     }
 
     /// Present input slopes (dQ1/dt, dQ2/dt) [N·m/s].
+    #[inline]
     pub fn input_slopes(&self) -> [f64; 2] {
-        let nx = self.model.system.states();
-        [self.z[nx + 2], self.z[nx + 3]]
+        let z = self.z.as_slice();
+        let nx = z.len() - 4;
+        [z[nx + 2], z[nx + 3]]
     }
 
     /// Set the inputs Q1 (aerodynamic, driving) and Q2 (generator, braking) [N·m].
@@ -368,26 +370,22 @@ impl Drivetrain {
         let nx = self.model.system.states();
         self.z[nx] = q1;
         self.z[nx + 1] = q2;
-        self.outputs.set(None);
         Ok(())
     }
 
-    /// Set input `index` (0: Q1, 1: Q2) [N·m] to `value` and its slope to 0, so that it holds
-    /// until a slope is set again (what an importer's `fmi2SetReal` of an input means); the
-    /// other input and its slope are left as they are.
+    /// Set the inputs `u` = (Q1, Q2) [N·m] and their slopes `du` [N·m/s] at once (what an
+    /// importer's set of both inputs becomes: each input set anew holds, slope 0, until a slope
+    /// is set again). All four are checked before any is applied.
     #[inline]
-    pub fn set_input(&mut self, index: usize, value: f64) -> Result<(), Error> {
-        const NAMES: [&str; 2] = ["Q1", "Q2"];
-        if index >= NAMES.len() {
-            return Err(input_index_error(index));
+    pub fn set_inputs_and_slopes(&mut self, u: [f64; 2], du: [f64; 2]) -> Result<(), Error> {
+        let in_range = |v: f64| v.abs() <= INPUT_LIMIT;
+        if !(in_range(u[0]) & in_range(u[1]) & in_range(du[0]) & in_range(du[1])) {
+            return Err(first_bad_input(u, du));
         }
-        check_input(NAMES[index], value)?;
-        // z = [x, u, u̇]: the inputs are the four entries after the state.
+        // z = [x, u, u̇]: the inputs and slopes are the four entries after the state.
         let z = self.z.as_mut_slice();
         let nx = z.len() - 4;
-        z[nx + index] = value;
-        z[nx + 2 + index] = 0.0;
-        self.outputs.set(None);
+        z[nx..].copy_from_slice(&[u[0], u[1], du[0], du[1]]);
         Ok(())
     }
 
@@ -455,7 +453,7 @@ impl Drivetrain {
         self.z.as_mut_slice()[..nx].copy_from_slice(self.scratch.as_slice());
         self.z[nx] = u_end[0];
         self.z[nx + 1] = u_end[1];
-        self.outputs.set(None);
+        self.state_part.set(None);
         self.time += h;
         Ok(())
     }
@@ -509,19 +507,30 @@ impl Drivetrain {
         Outputs::from_array(self.output_values())
     }
 
-    /// All outputs now, in [`Output`] order: y = C x + D u on the kernel of
-    /// [`Drivetrain::kernel`], evaluated once after each change of the state or the inputs and
-    /// then served from that evaluation. Each equals [`Drivetrain::output`] bit for bit.
+    /// All outputs now, in [`Output`] order: y = C x + D u, with C x evaluated on the kernel
+    /// of [`Drivetrain::kernel`] once per state ([`Drivetrain::state_part`]) and D u added for
+    /// the present inputs. Each equals [`Drivetrain::output`] bit for bit.
     #[inline]
     pub fn output_values(&self) -> [f64; N_OUTPUTS] {
-        if let Some(y) = self.outputs.get() {
-            return y;
+        self.model
+            .system
+            .outputs_from(&self.state_part(), &self.inputs())
+    }
+
+    /// The state part C x of the outputs of the present state: evaluated at the first call after
+    /// the state changed, then kept until it changes again.
+    #[inline]
+    pub fn state_part(&self) -> StatePart {
+        if let Some(cx) = self.state_part.get() {
+            return cx;
         }
         let nx = self.model.system.states();
-        let (z, u) = (self.z.as_slice(), self.inputs());
-        let y = self.model.system.outputs_on(self.kernel, &z[..nx], &u);
-        self.outputs.set(Some(y));
-        y
+        let cx = self
+            .model
+            .system
+            .state_part(self.kernel, &self.z.as_slice()[..nx]);
+        self.state_part.set(Some(cx));
+        cx
     }
 
     /// One output now, evaluated on its own (its row of C and D, summed in index order): the
@@ -567,9 +576,18 @@ fn check_input(name: &'static str, value: f64) -> Result<(), Error> {
     }
 }
 
+/// The error of the first of `u` (Q1, Q2) and `du` outside ±[`INPUT_LIMIT`].
 #[cold]
-fn input_index_error(index: usize) -> Error {
-    Error::State(format!(
-        "input index {index}: the inputs are 0 (Q1) and 1 (Q2)"
-    ))
+fn first_bad_input(u: [f64; 2], du: [f64; 2]) -> Error {
+    let named = [
+        ("Q1", u[0]),
+        ("Q2", u[1]),
+        ("der(Q1)", du[0]),
+        ("der(Q2)", du[1]),
+    ];
+    let (name, value) = named
+        .into_iter()
+        .find(|&(_, v)| !(v.abs() <= INPUT_LIMIT))
+        .unwrap_or(("Q1", u[0]));
+    Error::Input { name, value }
 }

@@ -145,18 +145,15 @@ fn sim_error(e: crate::Error) -> ModelError {
 }
 
 #[cold]
-fn unknown_slot_or_value(slot: u16, value: f64) -> ModelError {
-    if usize::from(slot) >= usize::from(OUTPUT_SLOT) + Output::ALL.len() {
-        ModelError::error(format!("slot {slot} is not a variable of Gearbox"))
-    } else if slot >= OUTPUT_SLOT {
-        ModelError::error(format!("slot {slot} is an output of Gearbox, not an input"))
-    } else {
-        ModelError::error(format!(
-            "{} = {value} must be finite and within ±{:e} N.m",
-            ["Q1", "Q2"][usize::from(slot)],
-            crate::drivetrain::INPUT_LIMIT
-        ))
-    }
+fn not_an_input_slot(slot: u16) -> ModelError {
+    ModelError::error(format!(
+        "slot {slot} is not an input of Gearbox (Q1 is slot 0, Q2 slot 1)"
+    ))
+}
+
+#[cold]
+fn unknown_slot(slot: u16) -> ModelError {
+    ModelError::error(format!("slot {slot} is not a variable of Gearbox"))
 }
 
 fn unknown_vr(vr: u32) -> ModelError {
@@ -445,7 +442,6 @@ impl Model for GearboxFmu {
         };
         // Both inputs in one update of the running model; a newly set input holds (slope 0).
         let (mut u, mut du) = (sim.inputs(), sim.input_slopes());
-        let ramping = du;
         for (&vr, &x) in vrs.iter().zip(values) {
             let i = match Var::from_vr(vr) {
                 Some(Var::Q1) => 0,
@@ -455,11 +451,7 @@ impl Model for GearboxFmu {
             u[i] = x;
             du[i] = 0.0;
         }
-        sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
-        if du != ramping {
-            sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
-        }
-        Ok(())
+        sim.set_inputs_and_slopes(u, du).map_err(sim_error)
     }
 
     fn real_slot(vr: u32) -> Option<u16> {
@@ -472,22 +464,18 @@ impl Model for GearboxFmu {
         let Some(sim) = &mut self.sim else {
             return self.set_inputs(vrs, values);
         };
-        // The layer checked the values against the table's bounds, which are the model's own
-        // (±INPUT_LIMIT); they are checked once more here, all before any is applied.
-        let ok = slots.iter().zip(values).fold(true, |ok, (&slot, &x)| {
-            ok & (slot < OUTPUT_SLOT) & (x.abs() <= crate::drivetrain::INPUT_LIMIT)
-        });
-        if !ok {
-            let bad = slots.iter().zip(values).find(|&(&slot, &x)| {
-                slot >= OUTPUT_SLOT || !(x.abs() <= crate::drivetrain::INPUT_LIMIT)
-            });
-            let (&slot, &x) = bad.unwrap_or((&0, &f64::NAN));
-            return Err(unknown_slot_or_value(slot, x));
-        }
+        // A newly set input holds (slope 0); the model checks the values once more (the layer
+        // checked them against the table's bounds, which are the model's own).
+        let (mut u, mut du) = (sim.inputs(), sim.input_slopes());
         for (&slot, &x) in slots.iter().zip(values) {
-            sim.set_input(usize::from(slot), x).map_err(sim_error)?;
+            let i = usize::from(slot);
+            if i >= u.len() {
+                return Err(not_an_input_slot(slot));
+            }
+            u[i] = x;
+            du[i] = 0.0;
         }
-        Ok(())
+        sim.set_inputs_and_slopes(u, du).map_err(sim_error)
     }
 
     /// Inputs and outputs by slot; the outputs from the one evaluation of y = C x + D u the
@@ -504,7 +492,7 @@ impl Model for GearboxFmu {
         for (o, &slot) in out.iter_mut().zip(slots) {
             match all.get(usize::from(slot)) {
                 Some(&v) => *o = v,
-                None => return Err(unknown_slot_or_value(slot, f64::NAN)),
+                None => return Err(unknown_slot(slot)),
             }
         }
         Ok(())

@@ -56,6 +56,12 @@ impl Output {
     ];
 }
 
+/// The state part C x of every output at one state ([`StateSpace::state_part`]), in
+/// [`Output`] order (and a padding lane): what the outputs of that state share whatever the
+/// inputs are.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StatePart([f64; OUTPUT_LANES]);
+
 /// The outputs of the model at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Outputs {
@@ -137,18 +143,11 @@ pub struct StateSpace {
     pub shape: DVector<f64>,
 }
 
-/// The output equation y = C x + D u over the padded columns of C and D (`c[k]` is column k,
-/// `d[j]` input j's column), every output's sum in index order from the first product
-/// (c_0 x_0 + c_1 x_1 + … + d_0 u_0 + d_1 u_1), all lanes side by side (δ_vib's lane too, which
-/// the caller replaces by δ − δ_sync). `#[inline(always)]` so that [`Kernel::run`] compiles it
-/// for each kernel.
+/// The state part of the output equation, C x, over the padded columns of C (`c[k]` is column
+/// k): every output's sum in index order from the first product (c_0 x_0 + c_1 x_1 + …), all
+/// lanes side by side. `#[inline(always)]` so that [`Kernel::run`] compiles it for each kernel.
 #[inline(always)]
-fn output_map(
-    c: &[[f64; OUTPUT_LANES]],
-    d: &[[f64; OUTPUT_LANES]; 2],
-    x: &[f64],
-    u: &[f64; 2],
-) -> [f64; OUTPUT_LANES] {
+fn state_map(c: &[[f64; OUTPUT_LANES]], x: &[f64]) -> [f64; OUTPUT_LANES] {
     let mut y = [0.0; OUTPUT_LANES];
     let mut columns = c.iter().zip(x);
     if let Some((col, &xk)) = columns.next() {
@@ -160,9 +159,6 @@ fn output_map(
         for (yr, c) in y.iter_mut().zip(col) {
             *yr += c * xk;
         }
-    }
-    for ((yr, d0), d1) in y.iter_mut().zip(&d[0]).zip(&d[1]) {
-        *yr = *yr + d0 * u[0] + d1 * u[1];
     }
     y
 }
@@ -315,18 +311,33 @@ impl StateSpace {
         Outputs::from_array(self.outputs_on(Kernel::PORTABLE, x, u))
     }
 
-    /// y = C x + D u, every output at once, in [`Output`] order, computed on `kernel`: the seven
-    /// sums run side by side (one SIMD lane each, column by column of C) and each adds its terms
-    /// in index order from the first product, then D's two, without fused multiply-add, so the
-    /// result equals [`StateSpace::output`] bit for bit on every kernel (`tests/kernels.rs`).
+    /// y = C x + D u, every output at once, in [`Output`] order, with C x computed on `kernel`
+    /// ([`StateSpace::state_part`], then [`StateSpace::outputs_from`]). Each output equals
+    /// [`StateSpace::output`] bit for bit on every kernel (`tests/kernels.rs`).
     pub fn outputs_on(&self, kernel: Kernel, x: &[f64], u: &[f64; 2]) -> [f64; N_OUTPUTS] {
-        let y = kernel.run(|| output_map(&self.c_lanes, &self.d_lanes, x, u));
-        let mut out = [0.0; N_OUTPUTS];
-        out.copy_from_slice(&y[..N_OUTPUTS]);
-        // δ_vib is defined as δ − δ_sync: computed so, the parts add up exactly.
-        out[Output::DeltaVib as usize] =
-            out[Output::Delta as usize] - out[Output::DeltaSync as usize];
-        out
+        self.outputs_from(&self.state_part(kernel, x), u)
+    }
+
+    /// The state part C x of every output for state `x` (2n entries), computed on `kernel`: the
+    /// seven sums run side by side (one SIMD lane each, column by column of C) and each adds its
+    /// terms in index order from the first product, without fused multiply-add, so the result
+    /// is the same on every kernel.
+    pub fn state_part(&self, kernel: Kernel, x: &[f64]) -> StatePart {
+        StatePart(kernel.run(|| state_map(&self.c_lanes, x)))
+    }
+
+    /// The outputs y = C x + D u from the state part C x of `state_part` and the inputs `u`:
+    /// each output's C x, then its two terms of D u added in order, as [`StateSpace::output`]
+    /// sums; δ_vib is δ − δ_sync, so that the parts add up exactly.
+    #[inline]
+    pub fn outputs_from(&self, state_part: &StatePart, u: &[f64; 2]) -> [f64; N_OUTPUTS] {
+        let (cx, d) = (&state_part.0, &self.d_lanes);
+        let mut y = [0.0; N_OUTPUTS];
+        for (r, yr) in y.iter_mut().enumerate() {
+            *yr = cx[r] + d[0][r] * u[0] + d[1][r] * u[1];
+        }
+        y[Output::DeltaVib as usize] = y[Output::Delta as usize] - y[Output::DeltaSync as usize];
+        y
     }
 
     /// One output for state `x` (2n entries) and inputs `u`: y = C x + D u, summed in index

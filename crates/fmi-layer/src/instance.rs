@@ -57,37 +57,59 @@ impl Status {
     }
 }
 
-/// A rejected call: the status to return and the message to log.
+/// A rejected call: the status to return and the message to log ([`Rejection`], read through
+/// `Deref`: `e.status`, `e.message`). Boxed, so that an [`FmiResult`] is one pointer wide and
+/// the calls of every communication step return `Ok` in a register rather than through memory.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct FmiError {
+pub struct FmiError(Box<Rejection>);
+
+/// What an [`FmiError`] holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rejection {
     /// `Discard`, `Error` or `Fatal`.
     pub status: Status,
     /// What was wrong, naming the variable and the reason (without the function name).
     pub message: String,
 }
 
+impl std::ops::Deref for FmiError {
+    type Target = Rejection;
+    fn deref(&self) -> &Rejection {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for FmiError {
+    fn deref_mut(&mut self) -> &mut Rejection {
+        &mut self.0
+    }
+}
+
 impl FmiError {
     /// An `fmi2Error`.
+    #[cold]
     pub fn error(message: impl Into<String>) -> Self {
-        Self {
+        Self(Box::new(Rejection {
             status: Status::Error,
             message: message.into(),
-        }
+        }))
     }
     /// An `fmi2Discard`.
+    #[cold]
     pub fn discard(message: impl Into<String>) -> Self {
-        Self {
+        Self(Box::new(Rejection {
             status: Status::Discard,
             message: message.into(),
-        }
+        }))
     }
 }
 
 impl From<ModelError> for FmiError {
     fn from(e: ModelError) -> Self {
-        match e.severity {
-            Severity::Discard => FmiError::discard(e.message),
-            Severity::Error => FmiError::error(e.message),
+        let fault = e.into_fault();
+        match fault.severity {
+            Severity::Discard => FmiError::discard(fault.message),
+            Severity::Error => FmiError::error(fault.message),
         }
     }
 }
@@ -780,13 +802,23 @@ impl Verdict {
     /// element: the lists are short and the answer is almost always yes.
     #[inline]
     fn holds_for(&self, state: FmiState, vrs: &[u32]) -> bool {
-        self.state == state
-            && self.len == vrs.len()
-            && self.vrs[..self.len]
-                .iter()
-                .zip(vrs)
-                .fold(0, |diff, (a, b)| diff | (a ^ b))
-                == 0
+        if self.state != state || self.len != vrs.len() {
+            return false;
+        }
+        // Four at a time (one SSE2 compare), then the rest.
+        let ours = &self.vrs[..self.len];
+        let (ours4, ours_rest) = ours.split_at(ours.len() / 4 * 4);
+        let (theirs4, theirs_rest) = vrs.split_at(ours4.len());
+        let mut diff = [0u32; 4];
+        for (a, b) in ours4.chunks_exact(4).zip(theirs4.chunks_exact(4)) {
+            for ((d, x), y) in diff.iter_mut().zip(a).zip(b) {
+                *d |= x ^ y;
+            }
+        }
+        for (x, y) in ours_rest.iter().zip(theirs_rest) {
+            diff[0] |= x ^ y;
+        }
+        diff == [0; 4]
     }
 
     /// Whether every value is finite and within its bounds (what
@@ -1167,6 +1199,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`: fills `out` only when every value reference is valid.
+    #[inline]
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         Self::check_pairs(vrs, out)?;
         let state = self.layer.state;
@@ -1293,6 +1326,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetReal`: every value is checked (settable, finite, within min/max) before any is
     /// applied.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         Self::check_pairs(vrs, values)?;
         let state = self.layer.state;

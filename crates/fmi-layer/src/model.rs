@@ -11,29 +11,55 @@ pub enum Severity {
     Error,
 }
 
-/// An error returned by a model: what was wrong, naming the variable or parameter and the reason.
+/// An error returned by a model: what was wrong, naming the variable or parameter and the reason
+/// ([`ModelFault`], read through `Deref`: `e.severity`, `e.message`). Boxed, so that a
+/// [`ModelResult`] of `()` is one pointer wide and returns in a register.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ModelError {
+pub struct ModelError(Box<ModelFault>);
+
+/// What a [`ModelError`] holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelFault {
     /// Severity as mapped to the FMI status.
     pub severity: Severity,
     /// Human-readable message, e.g. `"J_rotor = -1 must be > 0 kg.m2"`.
     pub message: String,
 }
 
+impl std::ops::Deref for ModelError {
+    type Target = ModelFault;
+    fn deref(&self) -> &ModelFault {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for ModelError {
+    fn deref_mut(&mut self) -> &mut ModelFault {
+        &mut self.0
+    }
+}
+
 impl ModelError {
+    /// The severity and message, unboxed.
+    pub fn into_fault(self) -> ModelFault {
+        *self.0
+    }
+
     /// An `fmi2Error` with the given message.
+    #[cold]
     pub fn error(message: impl Into<String>) -> Self {
-        Self {
+        Self(Box::new(ModelFault {
             severity: Severity::Error,
             message: message.into(),
-        }
+        }))
     }
     /// An `fmi2Discard` with the given message.
+    #[cold]
     pub fn discard(message: impl Into<String>) -> Self {
-        Self {
+        Self(Box::new(ModelFault {
             severity: Severity::Discard,
             message: message.into(),
-        }
+        }))
     }
 }
 
