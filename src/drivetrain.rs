@@ -587,7 +587,7 @@ fn first_bad_input(u: [f64; 2], du: [f64; 2]) -> Error {
     ];
     let (name, value) = named
         .into_iter()
-        .find(|&(_, v)| !(v.abs() <= INPUT_LIMIT))
+        .find(|&(_, v)| v.is_nan() || v.abs() > INPUT_LIMIT)
         .unwrap_or(("Q1", u[0]));
     Error::Input { name, value }
 }
