@@ -1,6 +1,6 @@
 //! A running drive-train simulation: parameters, assembled model, state and inputs.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::fmt;
 use std::sync::Arc;
 
@@ -9,7 +9,7 @@ use nalgebra::DVector;
 use crate::model::chain::Chain;
 use crate::model::geometry::Ratios;
 use crate::model::params::{ParameterError, Parameters, SolverKind};
-use crate::model::system::{Output, Outputs, StateSpace};
+use crate::model::system::{Output, Outputs, StatePart, StateSpace, N_OUTPUTS};
 use crate::solver::exact::{self, DiscretisationCache};
 use crate::solver::kernel::Kernel;
 use crate::solver::modal::{ModalBasis, ModalCache};
@@ -106,6 +106,13 @@ pub struct Drivetrain {
     time: f64,
     modal_cache: ModalCache,
     cache: DiscretisationCache,
+    /// The kernel the output equation runs on (the modal steps run on their basis's kernel;
+    /// [`Drivetrain::set_kernel`] sets both).
+    kernel: Kernel,
+    /// The state part C x of the outputs of the present state once computed, `None` after any
+    /// change of the state: the outputs between two steps take one evaluation of C x, however
+    /// many values are read and inputs set.
+    state_part: Cell<Option<StatePart>>,
 }
 
 /// The model of one parameter set: chain, state space, step limits and modal basis.
@@ -252,6 +259,8 @@ impl Drivetrain {
             time: 0.0,
             modal_cache: ModalCache::new(),
             cache: DiscretisationCache::new(),
+            kernel: Kernel::detect(),
+            state_part: Cell::new(None),
         };
         sim.z[nx] = u[0];
         sim.z[nx + 1] = u[1];
@@ -271,6 +280,7 @@ impl Drivetrain {
                 .quasi_static_state(&load, theta_rotor, self.params.omega_rotor_start);
         let nx = self.model.system.states();
         self.z.rows_mut(0, nx).copy_from(&x);
+        self.state_part.set(None);
     }
 
     /// The parameters in use.
@@ -332,19 +342,25 @@ impl Drivetrain {
             )));
         }
         self.z.rows_mut(0, nx).copy_from_slice(x);
+        self.state_part.set(None);
         Ok(())
     }
 
     /// Present inputs (Q1, Q2) [N·m].
+    #[inline]
     pub fn inputs(&self) -> [f64; 2] {
-        let nx = self.model.system.states();
-        [self.z[nx], self.z[nx + 1]]
+        // z = [x, u, u̇]: the inputs are the four entries after the state.
+        let z = self.z.as_slice();
+        let nx = z.len() - 4;
+        [z[nx], z[nx + 1]]
     }
 
     /// Present input slopes (dQ1/dt, dQ2/dt) [N·m/s].
+    #[inline]
     pub fn input_slopes(&self) -> [f64; 2] {
-        let nx = self.model.system.states();
-        [self.z[nx + 2], self.z[nx + 3]]
+        let z = self.z.as_slice();
+        let nx = z.len() - 4;
+        [z[nx + 2], z[nx + 3]]
     }
 
     /// Set the inputs Q1 (aerodynamic, driving) and Q2 (generator, braking) [N·m].
@@ -354,6 +370,22 @@ impl Drivetrain {
         let nx = self.model.system.states();
         self.z[nx] = q1;
         self.z[nx + 1] = q2;
+        Ok(())
+    }
+
+    /// Set the inputs `u` = (Q1, Q2) [N·m] and their slopes `du` [N·m/s] at once (what an
+    /// importer's set of both inputs becomes: each input set anew holds, slope 0, until a slope
+    /// is set again). All four are checked before any is applied.
+    #[inline]
+    pub fn set_inputs_and_slopes(&mut self, u: [f64; 2], du: [f64; 2]) -> Result<(), Error> {
+        let in_range = |v: f64| v.abs() <= INPUT_LIMIT;
+        if !(in_range(u[0]) & in_range(u[1]) & in_range(du[0]) & in_range(du[1])) {
+            return Err(first_bad_input(u, du));
+        }
+        // z = [x, u, u̇]: the inputs and slopes are the four entries after the state.
+        let z = self.z.as_mut_slice();
+        let nx = z.len() - 4;
+        z[nx..].copy_from_slice(&[u[0], u[1], du[0], du[1]]);
         Ok(())
     }
 
@@ -421,6 +453,7 @@ impl Drivetrain {
         self.z.as_mut_slice()[..nx].copy_from_slice(self.scratch.as_slice());
         self.z[nx] = u_end[0];
         self.z[nx + 1] = u_end[1];
+        self.state_part.set(None);
         self.time += h;
         Ok(())
     }
@@ -447,22 +480,21 @@ impl Drivetrain {
         self.model.modal.as_ref()
     }
 
-    /// The kernel the modal steps run on.
+    /// The kernel the modal steps and the output equation run on.
     pub fn kernel(&self) -> Kernel {
-        self.model
-            .modal
-            .as_ref()
-            .map_or(Kernel::PORTABLE, |b| b.kernel())
+        self.kernel
     }
 
-    /// Run the modal steps on `kernel` (results are bit-identical on every kernel; this is for
-    /// tests and benchmarks).
+    /// Run the modal steps and the output equation on `kernel` (results are bit-identical on
+    /// every kernel; this is for tests and benchmarks).
     pub fn set_kernel(&mut self, kernel: Kernel) {
-        if self.kernel() != kernel {
+        let basis_kernel = self.model.modal.as_ref().map(|b| b.kernel());
+        if basis_kernel.is_some_and(|k| k != kernel) {
             if let Some(basis) = Arc::make_mut(&mut self.model).modal.as_mut() {
                 basis.set_kernel(kernel);
             }
         }
+        self.kernel = kernel;
     }
 
     /// Number of RK4 sub-steps a step of `h` takes.
@@ -472,13 +504,37 @@ impl Drivetrain {
 
     /// All outputs now.
     pub fn outputs(&self) -> Outputs {
-        let nx = self.model.system.states();
-        self.model
-            .system
-            .outputs(&self.z.as_slice()[..nx], &self.inputs())
+        Outputs::from_array(self.output_values())
     }
 
-    /// One output now.
+    /// All outputs now, in [`Output`] order: y = C x + D u, with C x evaluated on the kernel
+    /// of [`Drivetrain::kernel`] once per state ([`Drivetrain::state_part`]) and D u added for
+    /// the present inputs. Each equals [`Drivetrain::output`] bit for bit.
+    #[inline]
+    pub fn output_values(&self) -> [f64; N_OUTPUTS] {
+        self.model
+            .system
+            .outputs_from(&self.state_part(), &self.inputs())
+    }
+
+    /// The state part C x of the outputs of the present state: evaluated at the first call after
+    /// the state changed, then kept until it changes again.
+    #[inline]
+    pub fn state_part(&self) -> StatePart {
+        if let Some(cx) = self.state_part.get() {
+            return cx;
+        }
+        let nx = self.model.system.states();
+        let cx = self
+            .model
+            .system
+            .state_part(self.kernel, &self.z.as_slice()[..nx]);
+        self.state_part.set(Some(cx));
+        cx
+    }
+
+    /// One output now, evaluated on its own (its row of C and D, summed in index order): the
+    /// reference the output array of [`Drivetrain::output_values`] equals bit for bit.
     pub fn output(&self, which: Output) -> f64 {
         let nx = self.model.system.states();
         self.model
@@ -511,10 +567,27 @@ pub const INPUT_LIMIT: f64 = 1e12;
 /// Largest magnitude of a state entry (angles, speeds) a step may produce.
 pub const STATE_LIMIT: f64 = 1e100;
 
+#[inline]
 fn check_input(name: &'static str, value: f64) -> Result<(), Error> {
     if value.abs() <= INPUT_LIMIT {
         Ok(())
     } else {
         Err(Error::Input { name, value })
     }
+}
+
+/// The error of the first of `u` (Q1, Q2) and `du` outside ±[`INPUT_LIMIT`].
+#[cold]
+fn first_bad_input(u: [f64; 2], du: [f64; 2]) -> Error {
+    let named = [
+        ("Q1", u[0]),
+        ("Q2", u[1]),
+        ("der(Q1)", du[0]),
+        ("der(Q2)", du[1]),
+    ];
+    let (name, value) = named
+        .into_iter()
+        .find(|&(_, v)| v.is_nan() || v.abs() > INPUT_LIMIT)
+        .unwrap_or(("Q1", u[0]));
+    Error::Input { name, value }
 }

@@ -11,7 +11,7 @@ use fmi_layer::table::{ContinuousState, DefaultExperiment, ModelInfo, Variable};
 use fmi_layer::{Model, ModelError, ModelResult};
 
 use crate::model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
-use crate::model::system::Output;
+use crate::model::system::{Output, N_OUTPUTS};
 use crate::Drivetrain;
 use table::Var;
 
@@ -123,12 +123,37 @@ fn output_of(var: Var) -> Option<Output> {
     })
 }
 
+/// Slots of the communication step's variables ([`Model::real_slot`]): the inputs Q1, Q2 at
+/// 0 and 1, then the outputs in [`Output`] order from [`OUTPUT_SLOT`] on.
+const OUTPUT_SLOT: u16 = 2;
+
+/// The slot of a variable, if it is an input or an output.
+fn slot_of(var: Var) -> Option<u16> {
+    match var {
+        Var::Q1 => Some(0),
+        Var::Q2 => Some(1),
+        _ => output_of(var).map(|o| OUTPUT_SLOT + o as u16),
+    }
+}
+
 fn param_error(e: ParameterError) -> ModelError {
     ModelError::error(e.to_string())
 }
 
 fn sim_error(e: crate::Error) -> ModelError {
     ModelError::error(e.to_string())
+}
+
+#[cold]
+fn not_an_input_slot(slot: u16) -> ModelError {
+    ModelError::error(format!(
+        "slot {slot} is not an input of Gearbox (Q1 is slot 0, Q2 slot 1)"
+    ))
+}
+
+#[cold]
+fn unknown_slot(slot: u16) -> ModelError {
+    ModelError::error(format!("slot {slot} is not a variable of Gearbox"))
 }
 
 fn unknown_vr(vr: u32) -> ModelError {
@@ -359,7 +384,7 @@ impl Model for GearboxFmu {
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
         // Several outputs of a running model: evaluate them together, once.
         if let (Some(sim), true) = (&self.sim, vrs.len() > 2) {
-            let y = sim.outputs().as_array();
+            let y = sim.output_values();
             for (o, &vr) in out.iter_mut().zip(vrs) {
                 *o = match Var::from_vr(vr).and_then(output_of) {
                     Some(which) => y[which as usize],
@@ -417,7 +442,6 @@ impl Model for GearboxFmu {
         };
         // Both inputs in one update of the running model; a newly set input holds (slope 0).
         let (mut u, mut du) = (sim.inputs(), sim.input_slopes());
-        let ramping = du;
         for (&vr, &x) in vrs.iter().zip(values) {
             let i = match Var::from_vr(vr) {
                 Some(Var::Q1) => 0,
@@ -427,9 +451,49 @@ impl Model for GearboxFmu {
             u[i] = x;
             du[i] = 0.0;
         }
-        sim.set_inputs(u[0], u[1]).map_err(sim_error)?;
-        if du != ramping {
-            sim.set_input_slopes(du[0], du[1]).map_err(sim_error)?;
+        sim.set_inputs_and_slopes(u, du).map_err(sim_error)
+    }
+
+    fn real_slot(vr: u32) -> Option<u16> {
+        Var::from_vr(vr).and_then(slot_of)
+    }
+
+    /// Inputs by slot (0: Q1, 1: Q2) straight into the running model; before initialization,
+    /// as [`Model::set_inputs`].
+    fn set_input_slots(&mut self, vrs: &[u32], slots: &[u16], values: &[f64]) -> ModelResult<()> {
+        let Some(sim) = &mut self.sim else {
+            return self.set_inputs(vrs, values);
+        };
+        // A newly set input holds (slope 0); the model checks the values once more (the layer
+        // checked them against the table's bounds, which are the model's own).
+        let (mut u, mut du) = (sim.inputs(), sim.input_slopes());
+        for (&slot, &x) in slots.iter().zip(values) {
+            let i = usize::from(slot);
+            if i >= u.len() {
+                return Err(not_an_input_slot(slot));
+            }
+            u[i] = x;
+            du[i] = 0.0;
+        }
+        sim.set_inputs_and_slopes(u, du).map_err(sim_error)
+    }
+
+    /// Inputs and outputs by slot; the outputs from the one evaluation of y = C x + D u the
+    /// running model keeps until its state or inputs change. Before initialization, as
+    /// [`Model::get_reals`].
+    fn get_slots(&self, vrs: &[u32], slots: &[u16], out: &mut [f64]) -> ModelResult<()> {
+        let Some(sim) = &self.sim else {
+            return self.get_reals(vrs, out);
+        };
+        let (u, y) = (sim.inputs(), sim.output_values());
+        let mut all = [0.0; OUTPUT_SLOT as usize + N_OUTPUTS];
+        all[..OUTPUT_SLOT as usize].copy_from_slice(&u);
+        all[OUTPUT_SLOT as usize..].copy_from_slice(&y);
+        for (o, &slot) in out.iter_mut().zip(slots) {
+            match all.get(usize::from(slot)) {
+                Some(&v) => *o = v,
+                None => return Err(unknown_slot(slot)),
+            }
         }
         Ok(())
     }

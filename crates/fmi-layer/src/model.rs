@@ -11,29 +11,55 @@ pub enum Severity {
     Error,
 }
 
-/// An error returned by a model: what was wrong, naming the variable or parameter and the reason.
+/// An error returned by a model: what was wrong, naming the variable or parameter and the reason
+/// ([`ModelFault`], read through `Deref`: `e.severity`, `e.message`). Boxed, so that a
+/// [`ModelResult`] of `()` is one pointer wide and returns in a register.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ModelError {
+pub struct ModelError(Box<ModelFault>);
+
+/// What a [`ModelError`] holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelFault {
     /// Severity as mapped to the FMI status.
     pub severity: Severity,
     /// Human-readable message, e.g. `"J_rotor = -1 must be > 0 kg.m2"`.
     pub message: String,
 }
 
+impl std::ops::Deref for ModelError {
+    type Target = ModelFault;
+    fn deref(&self) -> &ModelFault {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for ModelError {
+    fn deref_mut(&mut self) -> &mut ModelFault {
+        &mut self.0
+    }
+}
+
 impl ModelError {
+    /// The severity and message, unboxed.
+    pub fn into_fault(self) -> ModelFault {
+        *self.0
+    }
+
     /// An `fmi2Error` with the given message.
+    #[cold]
     pub fn error(message: impl Into<String>) -> Self {
-        Self {
+        Self(Box::new(ModelFault {
             severity: Severity::Error,
             message: message.into(),
-        }
+        }))
     }
     /// An `fmi2Discard` with the given message.
+    #[cold]
     pub fn discard(message: impl Into<String>) -> Self {
-        Self {
+        Self(Box::new(ModelFault {
             severity: Severity::Discard,
             message: message.into(),
-        }
+        }))
     }
 }
 
@@ -92,6 +118,33 @@ pub trait Model: Clone + Send + 'static {
             self.set_real(vr, x)?;
         }
         Ok(())
+    }
+
+    /// The slot of Real variable `vr` on the path of every communication step: an index the
+    /// model chooses into its own inputs and outputs, so that [`Model::set_input_slots`] and
+    /// [`Model::get_slots`] need not decode value references again. The layer asks once
+    /// per value-reference list, when it checks the list, and passes the slots with every later
+    /// call that brings the same list. `None` (the default, and for every variable that is not
+    /// an input or output) keeps the variable on [`Model::set_inputs`] and [`Model::get_reals`].
+    fn real_slot(vr: u32) -> Option<u16> {
+        let _ = vr;
+        None
+    }
+
+    /// Set Real inputs by slot: `slots[i]` is [`Model::real_slot`] of input `vrs[i]`, every
+    /// value finite and within the table's bounds. Like [`Model::set_inputs`] (its default), it
+    /// must not fail for such values.
+    fn set_input_slots(&mut self, vrs: &[u32], slots: &[u16], values: &[f64]) -> ModelResult<()> {
+        let _ = slots;
+        self.set_inputs(vrs, values)
+    }
+
+    /// Read Real variables by slot: `out[i]` for `vrs[i]`, whose slot is `slots[i]` (each a
+    /// Real of the table that may be read now). The values must equal what
+    /// [`Model::get_real`] returns; the default is [`Model::get_reals`].
+    fn get_slots(&self, vrs: &[u32], slots: &[u16], out: &mut [f64]) -> ModelResult<()> {
+        let _ = slots;
+        self.get_reals(vrs, out)
     }
 
     /// Value of an Integer variable.
