@@ -245,3 +245,66 @@ fn several_calls_per_step_when_dt_is_below_the_step() {
         8
     );
 }
+
+#[test]
+fn the_final_call_is_made_once_keeps_the_demands_and_ends_the_run() {
+    let lib = need_rosco!();
+    let cfg = ControllerConfig {
+        library: lib,
+        infile: discon_in(),
+        dt: 0.01,
+    };
+    let mut c = Controller::start(&cfg, 0.0, &rated()).unwrap();
+    let mut fast = rated();
+    fast.gen_speed *= 1.05; // 5 % overspeed: ROSCO pitches, the demands move every call
+    fast.rotor_speed *= 1.05;
+    for k in 1..100 {
+        c.call(k as f64 * 0.01, &fast).unwrap();
+    }
+    let before = c.demands();
+    assert!(!c.finished());
+    assert_eq!(c.finish(1.0, &fast), Ok(true));
+    assert!(c.finished());
+    assert_eq!(c.calls(), 101, "one more call, the final one");
+    assert_eq!(c.swap().get(controller::swap::STATUS), -1.0);
+    // ROSCO computes no demand at its final call (DISCON.F90 skips the control calculations
+    // for status -1): the array's demand records are those of the last regular call.
+    assert_eq!(c.demands(), before);
+    assert_eq!(c.swap().demands(), before);
+    // once only, and no call after it
+    assert_eq!(c.finish(1.01, &fast), Ok(false));
+    assert_eq!(c.calls(), 101);
+    let e = c.call(1.01, &fast).unwrap_err();
+    assert!(e.contains("final call at t = 1 s"), "{e}");
+    assert_eq!(c.calls(), 101);
+}
+
+#[test]
+fn the_fmu_model_makes_the_final_call_once_and_refuses_to_step_after_it() {
+    let lib = need_rosco!();
+    let mut fmu = ControllerFmu::new();
+    fmu.finish().unwrap(); // before initialization: nothing to end
+    fmu.set_files(lib, discon_in());
+    fmu.initialize(0.0).unwrap();
+    for k in 0..10 {
+        fmu.do_step(k as f64 * 0.01, 0.01).unwrap();
+    }
+    let calls = fmu
+        .get_integer(controller::fmi2::table::Var::Calls as u32)
+        .unwrap();
+    assert!(!fmu.finished());
+    fmu.finish().unwrap();
+    assert!(fmu.finished());
+    let after = fmu
+        .get_integer(controller::fmi2::table::Var::Calls as u32)
+        .unwrap();
+    assert_eq!(after, calls + 1);
+    fmu.finish().unwrap();
+    assert_eq!(
+        fmu.get_integer(controller::fmi2::table::Var::Calls as u32)
+            .unwrap(),
+        after
+    );
+    let e = fmu.do_step(0.1, 0.01).unwrap_err();
+    assert!(e.message.contains("final call"), "{}", e.message);
+}

@@ -100,6 +100,8 @@ pub struct ControllerFmu {
     start_time: f64,
     /// Index of the next sample.
     next_sample: u64,
+    /// The instance time in s: the start time, then the end of the last step.
+    time: f64,
 }
 
 fn unknown(vr: u32, what: &str) -> ModelError {
@@ -172,6 +174,34 @@ impl ControllerFmu {
         })
     }
 
+    /// The controller's final call (status −1) at the instance time with the inputs present,
+    /// once; nothing before initialization, after a failed call or when it was made already.
+    /// The demands stay those of the last regular call. `Err` carries the controller's own
+    /// message; the controller is finished either way, and a later step is refused.
+    ///
+    /// This is the end of a run for `fmi2Terminate`/`fmi3Terminate`. Where the FMI layer does
+    /// not pass those to the model, the final call is made when the instance (and every FMU
+    /// state taken from it) is freed or reset: the library is unloaded only after it.
+    pub fn finish(&mut self) -> ModelResult<()> {
+        let Some(run) = &self.run else {
+            return Ok(());
+        };
+        let mut run = run.lock().unwrap_or_else(|p| p.into_inner());
+        let r = run.controller.finish(self.time, &self.inputs);
+        self.calls = run.controller.calls();
+        r.map(|_| ()).map_err(ModelError::error)
+    }
+
+    /// Whether the controller has made its final call (false before initialization).
+    pub fn finished(&self) -> bool {
+        self.run.as_ref().is_some_and(|r| {
+            r.lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .controller
+                .finished()
+        })
+    }
+
     fn input_field(&mut self, var: Var) -> Option<&mut f64> {
         let m = &mut self.inputs;
         Some(match var {
@@ -212,6 +242,7 @@ impl Model for ControllerFmu {
             calls: 0,
             start_time: 0.0,
             next_sample: 0,
+            time: 0.0,
         }
     }
 
@@ -277,6 +308,7 @@ impl Model for ControllerFmu {
         })));
         self.start_time = start_time;
         self.next_sample = 1;
+        self.time = start_time;
         Ok(())
     }
 
@@ -319,6 +351,7 @@ impl Model for ControllerFmu {
         self.next_sample = k;
         self.demands = demands;
         self.calls = run.controller.calls();
+        self.time = end;
         Ok(())
     }
 
