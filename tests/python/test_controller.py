@@ -199,3 +199,91 @@ def test_the_committed_tuning_is_what_the_toolbox_makes_of_the_committed_inputs(
     proc = subprocess.run([sys.executable, str(REPO / "controller" / "tune.py"), "--check"],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+# ---------------------------------------------------------------------------------------------
+# The final call (status -1)
+
+
+def _open_debug_files() -> list[str]:
+    """The files ending in .RO.dbg this process has open (ROSCO's debug output)."""
+    out = []
+    for fd in pathlib.Path("/proc/self/fd").iterdir():
+        try:
+            target = fd.readlink()
+        except OSError:  # the directory's own descriptor, closed meanwhile
+            continue
+        if str(target).endswith(".RO.dbg"):
+            out.append(str(target))
+    return out
+
+
+def _logging_infile(tmp_path) -> pathlib.Path:
+    """The committed DISCON.IN with LoggingLevel 1 (ROSCO writes <OUTNAME>.RO.dbg each call)."""
+    lines = DISCON_IN.read_text().splitlines()
+    k = next(i for i, line in enumerate(lines) if "! LoggingLevel" in line)
+    lines[k] = "1" + lines[k][1:]
+    infile = tmp_path / "DISCON.IN"
+    infile.write_text("\n".join(lines) + "\n")
+    shutil.copy(DISCON_IN.parent / "Cp_Ct_Cq.txt", tmp_path / "Cp_Ct_Cq.txt")
+    return infile
+
+
+def test_roscos_final_call_closes_its_files_and_computes_no_demand(tmp_path, monkeypatch):
+    """The reference: ROSCO's own Python interface, ended as the toolbox's ``Sim`` ends a run
+    (a last ``call_controller`` with iStatus -1, then ``kill_discon``). Its debug file closes
+    at the final call and the demands stay; ``kill_discon`` alone leaves the file open."""
+    from rosco.toolbox.control_interface import ControllerInterface
+    import rosco
+
+    monkeypatch.chdir(tmp_path)
+    infile = _logging_infile(tmp_path)
+    lib = str(pathlib.Path(rosco.__file__).parent / "lib" / "libdiscon.so")
+    seq = recorded_sequence(50)
+    for final, name in ((True, "with_final"), (False, "without_final")):
+        ci = ControllerInterface(lib, param_filename=str(infile), DT=DT, sim_name=name)
+        for s in seq[1:]:
+            last = ci.call_controller(_state(s, 1))[:2]
+        dbg = str(tmp_path / f"{name}.RO.dbg")
+        assert dbg in _open_debug_files()
+        if final:
+            assert ci.call_controller(_state(seq[-1], -1))[:2] == last
+            assert ci.aviFAIL.value == 0
+            assert dbg not in _open_debug_files()
+        ci.kill_discon()
+        assert (dbg in _open_debug_files()) == (not final)
+
+
+def test_freeing_the_instance_makes_the_final_call(fmu, tmp_path, monkeypatch):
+    """Controller.fmu ends the run as ROSCO expects: freed after fmi2Terminate (or reset, or
+    freed without it), its ROSCO has made the final call, which closed its debug file, and the
+    file holds every regular call."""
+    md, d = fmu
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("CONTROLLER_DISCON_INFILE", str(_logging_infile(tmp_path)))
+    dbg = str(tmp_path / "Controller.RO.dbg")
+    seq = recorded_sequence(40)
+    for end in ("terminate", "free", "reset"):
+        s = Slave(md, d, instance_name=end)
+        s.fmu.setupExperiment(startTime=0.0)
+        s.set(**{k: seq[0][k] for k in INPUTS})
+        s.fmu.enterInitializationMode()
+        s.fmu.exitInitializationMode()
+        for k, st in enumerate(seq):
+            s.set(**{n: st[n] for n in INPUTS})
+            s.fmu.doStep(k * DT, DT)
+        calls = s.fmu.getInteger([s.vr["calls"]])[0]
+        assert calls == len(seq)
+        assert dbg in _open_debug_files()
+        if end == "terminate":
+            s.fmu.terminate()
+        elif end == "reset":
+            s.fmu.reset()
+            assert dbg not in _open_debug_files()
+        s.free()
+        assert dbg not in _open_debug_files(), end
+        # header lines, then one line per regular call (ROSCO writes none at the final call)
+        rows = [line for line in pathlib.Path(dbg).read_text().splitlines()
+                if line.strip() and line.split()[0].replace(".", "", 1).isdigit()]
+        assert len(rows) == calls, (end, len(rows), calls)
+        assert not any("error" in m[2].lower() for m in s.messages), s.messages
