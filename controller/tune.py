@@ -81,7 +81,47 @@ def drivetrain_inertia(g: dict[str, float]) -> tuple[float, float]:
     return j_a + j_b * i_p**2, i_p * i_2 * i_3
 
 
-def tune(out: pathlib.Path, gearbox_xml: pathlib.Path) -> dict:
+# The stall floor of the minimum pitch (``stall_floor``): the Cp-maximising pitch at this
+# fraction of rated rotor speed. None (the committed tuning): no floor, the toolbox's PS_Mode of
+# tune.yaml as it is; docs/controller.md has the runs with and without it
+# (``turbulence_scan.py --set floor_speed=1.0``).
+FLOOR_SPEED = None
+
+
+def stall_floor(turbine, ctrl, speed_fraction: float) -> np.ndarray:
+    """Minimum blade pitch in rad at each wind speed of the toolbox's schedule (``ctrl.v``):
+    the pitch that maximises Cp at the tip-speed ratio of ``speed_fraction`` × rated rotor
+    speed, never below the fine pitch.
+
+    Below that pitch ∂Cp/∂θ > 0: the blade is stalled, and pitching towards feather *raises*
+    the aerodynamic torque, so the pitch loop (which pitches up to slow the rotor) would feed an
+    overspeed. Above rated wind at fine pitch the rotor is stalled beyond 15.5 m/s even at rated
+    speed (tip-speed ratio < 4.75, Cp(0°) falls to 0.067 at 20 m/s), so a lull that brings the
+    pitch to fine pitch and a gust after it leave the rotor trapped in stall. ROSCO applies this
+    table as its minimum pitch against the filtered wind speed (``PS_Mode 1``). The principle is
+    the toolbox's own Cp-maximising minimum pitch (its ``PS_Mode 2``, which it applies below
+    rated at the minimum rotor speed), here applied above rated at the lower edge of the speed
+    band. The toolbox's ``PS_Mode 1`` table (thrust peak shaving) would be the other choice; it
+    cost 8-10 % of the mean power at 16 and 20 m/s (docs/controller.md)."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    pitch = np.asarray(turbine.pitch_initial_rad)
+    tsr = np.asarray(turbine.TSR_initial)
+    cp = RegularGridInterpolator((tsr, pitch), np.asarray(turbine.Cp_table))
+    grid = np.linspace(pitch[0], pitch[-1], 1 + int(round(np.degrees(pitch[-1] - pitch[0]) * 10)))
+    out = np.empty(len(ctrl.v))
+    for i, v in enumerate(ctrl.v):
+        lam = float(np.clip(speed_fraction * turbine.rated_rotor_speed * turbine.rotor_radius / v,
+                            tsr[0], tsr[-1]))
+        best = grid[int(np.argmax(cp(np.column_stack([np.full_like(grid, lam), grid]))))]
+        out[i] = max(ctrl.min_pitch, best)
+    return out
+
+
+def tune(out: pathlib.Path, gearbox_xml: pathlib.Path, overrides: dict | None = None) -> dict:
+    """Tune with the settings of ``controller/tune.yaml``, any ``controller_params`` in
+    ``overrides`` replacing the file's (the scan of ``controller/turbulence_scan.py``), and
+    write the DISCON file ``out``."""
     from rosco.toolbox import controller as ros_controller
     from rosco.toolbox import turbine as ros_turbine
     from rosco.toolbox import utilities as ros_utilities
@@ -90,6 +130,13 @@ def tune(out: pathlib.Path, gearbox_xml: pathlib.Path) -> dict:
     inputs = load_rosco_yaml(str(YAML_FILE))
     turbine_params = inputs["turbine_params"]
     controller_params = inputs["controller_params"]
+    overrides = dict(overrides or {})
+    floor_speed = overrides.pop("floor_speed", FLOOR_SPEED)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(controller_params.get(key), dict):
+            controller_params[key].update(value)  # e.g. filter_params: {f_we_cornerfreq: 0.6}
+        else:
+            controller_params[key] = value
 
     j_total, ratio = drivetrain_inertia(gearbox_defaults(gearbox_xml))
     # The toolbox adds generator_inertia * Ng^2 to rotor_inertia; everything is in J_total.
@@ -121,6 +168,9 @@ def tune(out: pathlib.Path, gearbox_xml: pathlib.Path) -> dict:
 
     ctrl = ros_controller.Controller(controller_params)
     ctrl.tune_controller(turbine)
+    if floor_speed is not None:
+        ctrl.ps_min_bld_pitch = stall_floor(turbine, ctrl, floor_speed)
+        ctrl.PS_Mode = 1
     ros_utilities.write_DISCON(turbine, ctrl, param_file=str(out), txt_filename=CP_FILE.name)
     return {
         "operating_points": {

@@ -35,8 +35,8 @@ controller_params:
   Fl_Mode: 0
   Flp_Mode: 0
   TD_Mode: 0
-  zeta_pc: [0.7]
-  omega_pc: [0.7]
+  zeta_pc: [1.0]                  # the toolbox default: the pitch loop critically damped
+  omega_pc: [0.8]                 # rad/s; class A rotor-effective wind: docs/controller.md
   U_pc: [14.0]
   zeta_vs: 0.7
   omega_vs: 0.4
