@@ -6,6 +6,10 @@ optimal tip-speed ratio and its power coefficient from the Rotor's Cp surface th
 toolbox (``rosco.toolbox.turbine.RotorPerformance`` on ``controller/Cp_Ct_Cq.txt``), ROSCO's
 steady operating schedule (``controller/rosco_operating_points.csv``, from the toolbox's tuning),
 and for the wind the IEC 61400-1 normal turbulence model with its Kaimal spectrum, in closed form.
+
+Above rated the loop is checked in IEC class B turbulence at one point (the hub) and in class A
+as the rotor sees it: pyconturb's field averaged over the rotor disc (docs/controller.md, "The
+wind the rotor sees").
 """
 
 from __future__ import annotations
@@ -20,7 +24,10 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "examples"))
 
+sys.path.insert(0, str(REPO / "controller"))
+
 import cosim_common  # noqa: E402
+import turbulence_scan  # noqa: E402
 import wind as wind_mod  # noqa: E402
 
 cc = cosim_common.for_system("closed")
@@ -99,9 +106,26 @@ TURB_STOP = 240.0  # s
 WARM_UP = 30.0  # s
 
 
-@pytest.fixture(scope="module")
-def turbulent_run():
-    w = wind_mod.Turbulent(16.0, "B", seed=1)
+# The rotor-effective wind of class A: pyconturb's IEC field averaged over the 13 points of a
+# 5 x 5 grid on the rotor disc (a coarser average than the 29 points of docs/controller.md, so
+# a little more turbulent: sigma 2.42 against 2.18 m/s at 20 m/s, seed 3, 600 s).
+DISC_GRID = 5
+
+
+def rotor_effective(mean: float, seed: int):
+    return turbulence_scan.rotor_average_wind(mean, "A", seed, DISC_GRID, duration=TURB_STOP)
+
+
+TURBULENT_CASES = {
+    "16 m/s class B, point wind": lambda: wind_mod.Turbulent(16.0, "B", seed=1),
+    "16 m/s class A, rotor-effective": lambda: rotor_effective(16.0, 1),
+    "20 m/s class A, rotor-effective": lambda: rotor_effective(20.0, 3),
+}
+
+
+@pytest.fixture(scope="module", params=list(TURBULENT_CASES))
+def turbulent_run(request):
+    w = TURBULENT_CASES[request.param]()
     r = cc.run_libcosim(w, TURB_STOP, start_on_schedule(w(0.0)))
     return w, r
 
@@ -121,7 +145,8 @@ def test_above_rated_in_turbulence_speed_and_power_are_held(turbulent_run):
     # the generator follows the demand through its 20 ms lag
     assert np.max(np.abs(r["generator.Q2"][m] - r["controller.Q_gen_demand"][m])) < 0.1 * 7957.7
     # the wind really is turbulent and above rated on average
-    assert 15.0 < v.mean() < 17.0 and v.std() > 1.5
+    mean = float(np.mean([w(t) for t in np.arange(0.0, TURB_STOP, 0.1)]))
+    assert abs(v.mean() - mean) < 1.0 and mean > 15.0 and v.std() > 1.5
 
 
 # ---------------------------------------------------------------------------------------------
