@@ -107,9 +107,17 @@ fn rosco_holds_rated_torque_at_rated_speed_and_reports_a_bad_parameter_file() {
         infile: discon_in(),
         dt: 0.01,
     };
-    let mut c = Controller::start(&cfg, 0.0, &rated()).unwrap();
+    // Just above the pitch loop's reference speed (PC_RefSpd 188.505 rad/s): at 188.5 rad/s,
+    // just below it, the pitch loop walks the pitch down to fine pitch and hands the speed to
+    // the torque loop (region 2.5), which then demands a little less than rated torque.
+    let m = Measurements {
+        gen_speed: 188.6,
+        rotor_speed: 188.6 / 96.5948,
+        ..rated()
+    };
+    let mut c = Controller::start(&cfg, 0.0, &m).unwrap();
     for k in 1..200 {
-        c.call(k as f64 * 0.01, &rated()).unwrap();
+        c.call(k as f64 * 0.01, &m).unwrap();
     }
     // At rated speed and power, above rated wind, ROSCO's constant-torque region 3 demands the
     // rated torque P/omega (VS_ConstPower 0: VS_RtTq = 1.5 MW / 188.505 rad/s).
