@@ -254,9 +254,9 @@ def test_roscos_final_call_closes_its_files_and_computes_no_demand(tmp_path, mon
         assert (dbg in _open_debug_files()) == (not final)
 
 
-def test_freeing_the_instance_makes_the_final_call(fmu, tmp_path, monkeypatch):
-    """Controller.fmu ends the run as ROSCO expects: freed after fmi2Terminate (or reset, or
-    freed without it), its ROSCO has made the final call, which closed its debug file, and the
+def test_terminating_or_freeing_makes_the_final_call(fmu, tmp_path, monkeypatch):
+    """Controller.fmu ends the run as ROSCO expects: at fmi2Terminate (or at reset, or when
+    freed without terminating) its ROSCO has made the final call, which closed its debug file, and the
     file holds every regular call."""
     md, d = fmu
     monkeypatch.chdir(tmp_path)
@@ -276,7 +276,8 @@ def test_freeing_the_instance_makes_the_final_call(fmu, tmp_path, monkeypatch):
         assert calls == len(seq)
         assert dbg in _open_debug_files()
         if end == "terminate":
-            s.fmu.terminate()
+            s.fmu.terminate()  # the final call is terminate's, before the instance is freed
+            assert dbg not in _open_debug_files()
         elif end == "reset":
             s.fmu.reset()
             assert dbg not in _open_debug_files()

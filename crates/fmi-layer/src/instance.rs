@@ -1069,6 +1069,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> FmiResult {
         self.layer.state = FmiState::Terminated;
+        self.model.terminate()?;
         Ok(())
     }
 
@@ -1492,7 +1493,10 @@ impl<M: Model> Instance<M> {
             }
         }
         let triples: Vec<(i32, f64)> = orders.iter().copied().zip(values.iter().copied()).collect();
-        self.apply_all(vrs, &triples, |m, vr, (order, x)| {
+        // Not the in-place path of input values: a model may bound input derivatives beyond
+        // what the table states (the Gearbox refuses |du/dt| > 1e12 N·m/s), so several are set
+        // on a copy that replaces the model only when every one was accepted.
+        self.apply_checked(vrs, &triples, false, |m, vr, (order, x)| {
             m.set_input_derivative(vr, order, x)
         })
     }

@@ -178,6 +178,13 @@ pub trait Model: Clone + Send + 'static {
     /// `start_time` (s). On `Err` the instance stays in initialization mode, unchanged.
     fn initialize(&mut self, start_time: f64) -> ModelResult<()>;
 
+    /// `fmi2Terminate` / `fmi3Terminate`: end the run (release what the run holds, make a
+    /// final call to an external library). The instance is terminated whatever this returns;
+    /// an `Err` is reported to the importer and logged.
+    fn terminate(&mut self) -> ModelResult<()> {
+        Ok(())
+    }
+
     /// `fmi2DoStep`: advance the model from time `t` by `h` seconds (finite, > 0) with the inputs
     /// held, or ramped where input derivatives were set. After it, outputs describe `t + h` and
     /// are finite. A step that would make any output non-finite, or that the model cannot take,

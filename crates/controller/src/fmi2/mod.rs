@@ -179,9 +179,9 @@ impl ControllerFmu {
     /// The demands stay those of the last regular call. `Err` carries the controller's own
     /// message; the controller is finished either way, and a later step is refused.
     ///
-    /// This is the end of a run for `fmi2Terminate`/`fmi3Terminate`. Where the FMI layer does
-    /// not pass those to the model, the final call is made when the instance (and every FMU
-    /// state taken from it) is freed or reset: the library is unloaded only after it.
+    /// `fmi2Terminate`/`fmi3Terminate` make it ([`Model::terminate`]); an instance freed or
+    /// reset without terminating makes it when the instance (and every FMU state taken from
+    /// it) is dropped: the library is unloaded only after it.
     pub fn finish(&mut self) -> ModelResult<()> {
         let Some(run) = &self.run else {
             return Ok(());
@@ -289,6 +289,10 @@ impl Model for ControllerFmu {
             Var::Calls => Ok(i32::try_from(self.calls).unwrap_or(i32::MAX)),
             _ => Err(unknown(vr, "Integer")),
         }
+    }
+
+    fn terminate(&mut self) -> ModelResult<()> {
+        self.finish()
     }
 
     fn initialize(&mut self, start_time: f64) -> ModelResult<()> {
