@@ -298,6 +298,11 @@ pub enum Kind3 {
     Me,
 }
 
+/// Most RK4 sub-steps a fuzzed step takes ([`Fmu3::bound_step`]): an accepted step of 10⁴
+/// sub-steps runs the same code as a short one at the cost of a hundred inputs. A step
+/// beyond the sub-step limit is passed on as it is (refused before any work).
+pub const RK4_SUBSTEP_BUDGET3: usize = 1000;
+
 /// One FMI 3.0 instance with its logger; freed on drop.
 pub struct Fmu3 {
     pub api: Api3,
@@ -478,6 +483,56 @@ impl Fmu3 {
         assert_eq!(self.free_state(s), OK);
         b
     }
+    /// Whether this instance runs in the model linked into this binary ([`Api3::linked`]),
+    /// not in a shared library loaded with `dlopen`.
+    pub fn is_linked(&self) -> bool {
+        self.api.get_version as usize == Api3::linked().get_version as usize
+    }
+
+    /// What the instance is now: exactly the bytes [`Fmu3::blob`] returns (the serialized
+    /// FMU state), made without going through the C API when the model is linked (no FMU
+    /// state registered, sized, serialized twice and freed, nothing logged). Through a loaded
+    /// library (whose instance layout this binary does not know) it is [`Fmu3::blob`].
+    pub fn fingerprint(&self) -> Option<Vec<u8>> {
+        match self.instance() {
+            Some(inst) => Some(fmi_layer::instance::serialize_snapshot(
+                inst.guid(),
+                &inst.snapshot(),
+            )),
+            None => self.blob(),
+        }
+    }
+
+    /// The instance behind `c` when the model is linked into this binary; `None` through a
+    /// loaded library. Only for reading between FMI calls.
+    fn instance(&self) -> Option<&fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>> {
+        // SAFETY: with the linked API, `c` is the `Box<Instance<GearboxFmu>>` that
+        // `fmi_layer::fmi3::abi::instantiate` leaked (this binary's own types), alive until
+        // `self` drops; the reference lives no longer than `&self`, and no FMI call on the
+        // instance runs meanwhile (single-threaded, read between calls).
+        self.is_linked().then(|| unsafe {
+            &*(self.c as *const fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>)
+        })
+    }
+
+    /// `h`, or a shorter step where `h` would take RK4 more than [`RK4_SUBSTEP_BUDGET3`]
+    /// sub-steps and be accepted (as `harness::Fmu::bound_step`). Any other step, and every
+    /// step through a loaded library, is `h` itself.
+    pub fn bound_step(&self, h: f64) -> f64 {
+        let sim = self.instance().and_then(|i| i.model().drivetrain());
+        match sim {
+            Some(sim) if sim.parameters().solver == gearbox::model::params::SolverKind::Rk4 => {
+                let n = sim.rk4_substeps(h);
+                if n > RK4_SUBSTEP_BUDGET3 && n <= gearbox::solver::rk4::MAX_SUBSTEPS {
+                    h * (RK4_SUBSTEP_BUDGET3 as f64 / n as f64)
+                } else {
+                    h
+                }
+            }
+            _ => h,
+        }
+    }
+
     /// No logger contract violation and no caught panic so far.
     pub fn assert_clean(&self) {
         let v = self.rec.violations();
@@ -658,9 +713,11 @@ pub fn run_calls3(data: &[u8]) {
     let mut states: Vec<fmi3FMUState> = Vec::new();
     let mut t = 0.0f64;
     let mut ops = 0;
+    // The fingerprint after each call is the one before the next.
+    let mut now = f.fingerprint();
     while !b.done() && ops < 64 {
         ops += 1;
-        let before = f.blob();
+        let before = now;
         let op = b.u8() % 36;
         let mut mutating = true;
         // SAFETY: every pointer below is valid for the length passed with it (or NULL with a
@@ -736,7 +793,7 @@ pub fn run_calls3(data: &[u8]) {
                 }
                 12..=14 => ("fmi3DoStep", {
                     let tc = if b.u8() % 8 == 0 { b.f64() } else { t };
-                    let h = b.step_size();
+                    let h = f.bound_step(b.step_size());
                     let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
                     let r =
                         (api.do_step)(c, tc, h, b.bool(), &mut e, &mut term, &mut early, &mut last);
@@ -848,7 +905,8 @@ pub fn run_calls3(data: &[u8]) {
                     (api.free_fmu_state)(c, &mut s)
                 }),
                 27 => ("fmi3DeserializeFMUState", {
-                    let mut blob = before.clone().unwrap_or_default();
+                    // the serialized state now, as an importer gets it
+                    let mut blob = f.blob().unwrap_or_default();
                     if !blob.is_empty() && b.bool() {
                         let at = b.u32() as usize % blob.len();
                         blob[at] ^= b.u8().max(1);
@@ -945,12 +1003,13 @@ pub fn run_calls3(data: &[u8]) {
             }
         };
         valid_status3(s, name);
-        let after = f.blob();
+        let after = f.fingerprint();
         if s != OK && s != WARNING {
             assert_eq!(before, after, "a rejected {name} changed the instance");
         } else if !mutating {
             assert_eq!(before, after, "{name} (a getter) changed the instance");
         }
+        now = after;
     }
     for s in states {
         assert_eq!(f.free_state(s), OK);
@@ -1017,7 +1076,7 @@ pub fn run_state_blobs3(data: &[u8]) {
         drop(src);
         Fmu3::linked(dst_kind, false)
     };
-    let before = f.blob();
+    let before = f.fingerprint();
     match f.deserialize(&bytes) {
         Ok(s) => {
             let st = f.set_state(s);
@@ -1050,7 +1109,7 @@ pub fn run_state_blobs3(data: &[u8]) {
             valid_status3(st, "fmi3DeserializeFMUState");
             assert_eq!(
                 before,
-                f.blob(),
+                f.fingerprint(),
                 "a rejected deserialization changed the instance"
             );
         }

@@ -287,6 +287,13 @@ pub fn logger_fn() -> sys::fmi2CallbackLogger {
 
 // ---- an instance with its recorder ---------------------------------------------------------
 
+/// Most RK4 sub-steps a fuzzed step takes ([`Fmu::bound_step`]). RK4 takes ρ h / 2.5
+/// sub-steps of the same code (about 13 per ms at the default parameters, thousands per ms
+/// for stiff fuzzed ones), so a step the solver accepts with 10⁴ sub-steps cost as much as a
+/// hundred whole inputs and covers nothing a short one does not. A step beyond the sub-step
+/// limit is passed on as it is (refused before any work), so that path stays covered.
+pub const RK4_SUBSTEP_BUDGET: usize = 1000;
+
 /// An instance of the FMU with its own recorder; freed on drop.
 pub struct Fmu {
     pub api: Api,
@@ -429,6 +436,58 @@ impl Fmu {
         assert_eq!(self.free_state(s), OK);
         b
     }
+    /// Whether this instance runs in the `gearbox` rlib linked into this binary (not in a
+    /// shared library loaded with `dlopen`).
+    pub fn is_linked(&self) -> bool {
+        self.api.get_version as usize == Api::linked().get_version as usize
+    }
+
+    /// What the instance is now: exactly the bytes [`Fmu::blob`] returns (the serialized FMU
+    /// state: layer state, time, start and stop time, last step status, model), made without
+    /// going through the C API when the model is linked: no FMU state is registered, sized,
+    /// serialized twice and freed, and nothing is logged. A rejected call must leave it
+    /// unchanged. Through a loaded library (whose instance layout this binary does not know)
+    /// it is [`Fmu::blob`].
+    pub fn fingerprint(&self) -> Option<Vec<u8>> {
+        match self.instance() {
+            Some(inst) => Some(fmi_layer::instance::serialize_snapshot(
+                inst.guid(),
+                &inst.snapshot(),
+            )),
+            None => self.blob(),
+        }
+    }
+
+    /// The instance behind `c` when the model is linked into this binary; `None` through a
+    /// loaded library. Only for reading between FMI calls.
+    fn instance(&self) -> Option<&fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>> {
+        // SAFETY: with the linked API, `c` is the `Box<Instance<GearboxFmu>>` that
+        // `fmi_layer::fmi2::abi::instantiate` leaked (this binary's own types), alive until
+        // `self` drops; the reference lives no longer than `&self`, and no FMI call on the
+        // instance runs meanwhile (the harness is single-threaded and reads between calls).
+        self.is_linked().then(|| unsafe {
+            &*(self.c as *const fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>)
+        })
+    }
+
+    /// `h`, or a shorter step where `h` would take RK4 more than [`RK4_SUBSTEP_BUDGET`]
+    /// sub-steps and be accepted (see there). Any other step, and every step through a
+    /// loaded library, is `h` itself.
+    pub fn bound_step(&self, h: f64) -> f64 {
+        let sim = self.instance().and_then(|i| i.model().drivetrain());
+        match sim {
+            Some(sim) if sim.parameters().solver == gearbox::model::params::SolverKind::Rk4 => {
+                let n = sim.rk4_substeps(h);
+                if n > RK4_SUBSTEP_BUDGET && n <= gearbox::solver::rk4::MAX_SUBSTEPS {
+                    h * (RK4_SUBSTEP_BUDGET as f64 / n as f64)
+                } else {
+                    h
+                }
+            }
+            _ => h,
+        }
+    }
+
     /// Panics on any logger contract violation or caught panic reported so far.
     pub fn assert_clean(&self) {
         let v = self.rec.violations();
@@ -604,10 +663,14 @@ pub fn run_calls(data: &[u8]) {
     let c = f.c;
     let mut states: Vec<fmi2FMUstate> = Vec::new();
     let mut ops = 0;
+    // The instance's fingerprint when known to be current: after a rejected call it is the
+    // one taken after the call (equal to the one before), so only a call that may have
+    // changed the instance (fmi2OK, fmi2Warning) makes the next call take a new one.
+    let mut known: Option<Option<Vec<u8>>> = None;
     while !b.done() && ops < 64 {
         ops += 1;
         let op = b.u8() % 26;
-        let before = f.blob();
+        let before = known.take().unwrap_or_else(|| f.fingerprint());
         let what = format!("op {op}");
         // SAFETY: every pointer passed below is valid for the length passed with it, or NULL.
         let s: fmi2Status = unsafe {
@@ -624,7 +687,7 @@ pub fn run_calls(data: &[u8]) {
                     } else {
                         f.time().unwrap_or(0.0)
                     };
-                    let h = b.step_size();
+                    let h = f.bound_step(b.step_size());
                     let s = (api.do_step)(c, t, h, 0);
                     if s == OK {
                         check_outputs(&f, &format!("fmi2DoStep(t={t:e}, h={h:e})"));
@@ -842,12 +905,13 @@ pub fn run_calls(data: &[u8]) {
         valid_status(s, &what);
         if s != OK && s != WARNING {
             // Nothing lost: a rejected call leaves the instance exactly as it was.
-            let after = f.blob();
+            let after = f.fingerprint();
             assert!(
                 before == after,
                 "{what} returned {s} but changed the instance: {:?}",
                 f.rec.messages().last()
             );
+            known = Some(after);
         }
     }
     for mut s in states {
@@ -890,7 +954,7 @@ pub fn run_deserialize(data: &[u8]) {
             blob
         }
     };
-    let before = f.blob();
+    let before = f.fingerprint();
     match f.deserialize(&bytes) {
         Ok(s) => {
             let st = f.set_state(s);
@@ -915,7 +979,7 @@ pub fn run_deserialize(data: &[u8]) {
             valid_status(st, "fmi2DeSerializeFMUstate");
             assert_eq!(
                 before,
-                f.blob(),
+                f.fingerprint(),
                 "a rejected deserialization changed the instance"
             );
         }
@@ -962,7 +1026,7 @@ pub fn run_params(data: &[u8]) {
         check_outputs(&f, "fmi2ExitInitializationMode");
         let mut t = 0.0;
         for _ in 0..(1 + b.u8() % 6) {
-            let h = b.step_size();
+            let h = f.bound_step(b.step_size());
             let s = f.step(t, h);
             valid_status(s, "fmi2DoStep");
             if s == OK {
