@@ -60,7 +60,7 @@ done
 # FMI 3.0 front: call sequences on CS/ME instances and state blobs (fuzz/common/fmi3.rs)
 for t in fmi3_calls fmi3_state_blobs; do
   mkdir -p "fuzz/corpus/$t" "fuzz/regressions/$t"
-  cargo fuzz run -O "$t" "fuzz/corpus/$t" fuzz/regressions/"$t" -- \
+  cargo fuzz run -O "$t" "fuzz/corpus/$t" fuzz/seeds/"$t" fuzz/regressions/"$t" -- \
     -max_total_time="${FMI3_FUZZ_SECONDS:-10}" -seed="${FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     > "$out/fuzz-$t.log" 2>&1 || { tail -60 "$out/fuzz-$t.log"; echo "fuzz target $t FAILED"; exit 1; }
   echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$out/fuzz-$t.log" | grep -o '[0-9]*$') executions, no crash"

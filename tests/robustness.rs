@@ -48,6 +48,43 @@ fn fuzz_regressions_params() {
     replay("params", harness::run_params);
 }
 
+/// Findings not fixed yet, kept in `fuzz/regressions/open/<target>/` (see
+/// `fuzz/regressions/README.md`; outside the directories the fuzz targets read as corpora,
+/// which would stop at them): each must still fail its target's checks. Once one passes, its
+/// fix has landed: move the input to `fuzz/regressions/<target>/`, where it is replayed with
+/// the fixed ones.
+#[test]
+fn open_fuzz_findings_still_fail() {
+    let targets: [(&str, fn(&[u8])); 3] = [
+        ("calls", harness::run_calls),
+        ("deserialize", harness::run_deserialize),
+        ("params", harness::run_params),
+    ];
+    for (target, run) in targets {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fuzz/regressions/open")
+            .join(target);
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            let data = std::fs::read(&path).unwrap();
+            eprintln!(
+                "open finding {} (its check is expected to fail):",
+                path.display()
+            );
+            let failed = std::panic::catch_unwind(|| run(&data)).is_err();
+            assert!(
+                failed,
+                "{} passes every check now: move it to fuzz/regressions/{target}/ and its \
+                 README line to the fixed findings",
+                path.display()
+            );
+        }
+    }
+}
+
 /// Rated load, balanced: Q1 = N·Q2, rotor at rated speed, preloaded.
 fn rated(f: &Fmu) -> (f64, f64) {
     let n = f.get_reals(&[vr::N]);
