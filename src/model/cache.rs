@@ -75,7 +75,11 @@ pub fn shared<K, V, E, const N: usize>(
 where
     K: PartialEq + Clone,
 {
-    let lock = || cache.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let lock = || {
+        cache
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    };
     if let Some(v) = lock().get(key) {
         return Ok(v);
     }
