@@ -55,7 +55,8 @@ fn fuzz_regressions_params() {
 /// the fixed ones.
 #[test]
 fn open_fuzz_findings_still_fail() {
-    let targets: [(&str, fn(&[u8])); 3] = [
+    type Run = fn(&[u8]);
+    let targets: [(&str, Run); 3] = [
         ("calls", harness::run_calls),
         ("deserialize", harness::run_deserialize),
         ("params", harness::run_params),
