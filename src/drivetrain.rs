@@ -1,6 +1,6 @@
 //! A running drive-train simulation: parameters, assembled model, state and inputs.
 
-use std::cell::{Cell, RefCell};
+use std::cell::Cell;
 use std::fmt;
 use std::sync::Arc;
 
@@ -204,29 +204,17 @@ fn check_output_bounds(system: &StateSpace) -> Result<(), Error> {
     Ok(())
 }
 
-thread_local! {
-    /// The last model assembled on this thread.
-    static LAST_ASSEMBLED: RefCell<Option<Arc<Assembled>>> = const { RefCell::new(None) };
-}
+/// The models of the last few parameter sets assembled in this process (see
+/// [`crate::model::cache`]).
+static ASSEMBLED: std::sync::Mutex<crate::model::cache::Recent<Parameters, Assembled, 8>> =
+    std::sync::Mutex::new(crate::model::cache::Recent::new());
 
-/// The model of `params` (validated): the last one assembled on this thread when the
-/// parameters are the same (compared with `==`, so NaN never matches), else a new one. Assembly
-/// is deterministic, so sharing changes no result; it spares an importer (or a fuzzer) that
-/// instantiates, restores or initializes the same parameters over and over the eigenproblem
-/// and the matrices, some 15 µs each time.
+/// The model of `params` (validated), shared with earlier simulations of equal parameters
+/// (compared with `==`, so NaN never matches). Assembly is deterministic, so sharing changes no
+/// result; it spares an importer (or a fuzzer) that instantiates, resets, restores or
+/// initializes a few parameter sets over and over the eigenproblem and the matrices.
 fn assemble(params: &Parameters) -> Result<Arc<Assembled>, Error> {
-    let hit = LAST_ASSEMBLED.with(|last| {
-        last.borrow()
-            .as_ref()
-            .filter(|a| a.params == *params)
-            .cloned()
-    });
-    if let Some(model) = hit {
-        return Ok(model);
-    }
-    let model = Arc::new(Assembled::new(params)?);
-    LAST_ASSEMBLED.with(|last| *last.borrow_mut() = Some(Arc::clone(&model)));
-    Ok(model)
+    crate::model::cache::shared(&ASSEMBLED, params, || Assembled::new(params))
 }
 
 impl Drivetrain {
