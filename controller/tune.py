@@ -118,6 +118,14 @@ def stall_floor(turbine, ctrl, speed_fraction: float) -> np.ndarray:
     return out
 
 
+def fine_pitch_optimum(tsr, pitch, cp, fine_pitch: float) -> tuple[float, float]:
+    """(TSR, Cp) of the largest Cp at the surface's pitch nearest `fine_pitch` (rad); `cp` is
+    indexed [TSR, pitch] as the toolbox's ``load_from_txt`` returns it."""
+    j = int(np.argmin(np.abs(np.asarray(pitch) - fine_pitch)))
+    i = int(np.argmax(cp[:, j]))
+    return float(tsr[i]), float(cp[i, j])
+
+
 def tune(out: pathlib.Path, gearbox_xml: pathlib.Path, overrides: dict | None = None) -> dict:
     """Tune with the settings of ``controller/tune.yaml``, any ``controller_params`` in
     ``overrides`` replacing the file's (the scan of ``controller/turbulence_scan.py``), and
@@ -161,10 +169,13 @@ def tune(out: pathlib.Path, gearbox_xml: pathlib.Path, overrides: dict | None = 
     turbine.Cp = ros_turbine.RotorPerformance(cp, pitch, tsr)
     turbine.Ct = ros_turbine.RotorPerformance(ct, pitch, tsr)
     turbine.Cq = ros_turbine.RotorPerformance(cq, pitch, tsr)
+    fine_pitch = float(controller_params.get("min_pitch", turbine.Cp.pitch_opt))
     if not turbine.TSR_operational:
-        turbine.TSR_operational = turbine.Cp.TSR_opt
-    turbine.Cp_operational = turbine.Cp.interp_surface(turbine.Cp.pitch_opt,
-                                                       turbine.TSR_operational)
+        # Below rated the blades stay on the fine pitch, so the power-maximising tip-speed ratio
+        # is the Cp optimum at that pitch. The toolbox's default is the optimum of the whole
+        # surface, which for this rotor lies at another pitch (tune.yaml, min_pitch).
+        turbine.TSR_operational = fine_pitch_optimum(tsr, pitch, cp, fine_pitch)[0]
+    turbine.Cp_operational = turbine.Cp.interp_surface(fine_pitch, turbine.TSR_operational)
 
     ctrl = ros_controller.Controller(controller_params)
     ctrl.tune_controller(turbine)
@@ -179,6 +190,7 @@ def tune(out: pathlib.Path, gearbox_xml: pathlib.Path, overrides: dict | None = 
             "power": np.asarray(ctrl.power_op), "cp": np.asarray(ctrl.Cp_op).ravel(),
         },
         "J_total": j_total, "N": ratio, "TSR_opt": turbine.Cp.TSR_opt,
+        "TSR_operational": turbine.TSR_operational, "fine_pitch_deg": math.degrees(fine_pitch),
         "Cp_max": turbine.Cp.max, "pitch_opt_deg": math.degrees(turbine.Cp.pitch_opt),
         "rated_torque": turbine.rated_torque, "turbine": turbine, "controller": ctrl,
     }
@@ -217,8 +229,10 @@ def main(argv=None) -> int:
     log = io.StringIO()
     with contextlib.redirect_stdout(log):
         info = tune(target, args.gearbox_xml)
-    print(f"J = {info['J_total']:.6g} kg.m2, N = {info['N']:.6g}, TSR_opt = {info['TSR_opt']:.4g}, "
-          f"Cp_max = {info['Cp_max']:.4g} at pitch {info['pitch_opt_deg']:.3g} deg, "
+    print(f"J = {info['J_total']:.6g} kg.m2, N = {info['N']:.6g}, "
+          f"TSR {info['TSR_operational']:.4g} (optimum at the fine pitch "
+          f"{info['fine_pitch_deg']:.3g} deg), surface optimum Cp_max = {info['Cp_max']:.4g} "
+          f"at TSR {info['TSR_opt']:.4g}, pitch {info['pitch_opt_deg']:.3g} deg, "
           f"rated torque {info['rated_torque']:.6g} N.m (generator side)")
     op_target = target.parent / OP_FILE.name
     write_operating_points(op_target, info["operating_points"])

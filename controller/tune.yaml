@@ -42,7 +42,7 @@ controller_params:
   omega_vs: 0.4
   max_torque_factor: 1.1
   # Fine pitch 0: the Rotor's design pitch, at which it makes 1.5 MW at 11.5 m/s and rated speed.
-  # The Cp optimum lies at -6 deg (Cp 0.473 against 0.382 at 0 deg, both at TSR 9), but at -6 deg
-  # the blade stalls as the tip-speed ratio falls towards rated wind (Cp 0.26 at TSR 6.5, 1.12 MW
-  # at 11.5 m/s) and the turbine would never reach rated power on the fine pitch.
+  # Its Cp optimum there is 0.380 at TSR 9, which tune.py passes as TSR_operational; the surface's
+  # own optimum (Cp 0.435 at TSR 8.5, -4 deg) is another pitch's. At -6 deg the blade stalls as the
+  # tip-speed ratio falls towards rated wind (Cp 0.25 at TSR 6.5, 1.11 MW at 11.5 m/s).
   min_pitch: 0.0

@@ -201,6 +201,18 @@ def test_the_committed_tuning_is_what_the_toolbox_makes_of_the_committed_inputs(
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
+def test_the_committed_cp_surface_is_the_rotors(tmp_path):
+    """controller/Cp_Ct_Cq.txt, the tuning's input, is what today's Rotor makes of its default
+    blade: a change to the aerodynamics must come with a new surface (and a re-tune)."""
+    out = tmp_path / "Cp_Ct_Cq.txt"
+    proc = subprocess.run(["cargo", "run", "--release", "-q", "-p", "rotor", "--example",
+                           "cp_surface", "--", str(out)],
+                          cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    committed = (REPO / "controller" / "Cp_Ct_Cq.txt").read_text()
+    assert out.read_text() == committed, "controller/Cp_Ct_Cq.txt is stale: see controller/tune.py"
+
+
 # ---------------------------------------------------------------------------------------------
 # The final call (status -1)
 
