@@ -1297,16 +1297,12 @@ impl<M: Model> Instance<M> {
     /// `"dependent"`), as `<ModelStructure>` declares them.
     pub fn dependencies(&self, vr: u32) -> FmiResult<crate::structure::Unknown> {
         let v = self.lookup(vr)?;
-        crate::structure::outputs::<M>()
-            .into_iter()
-            .chain(crate::structure::derivatives::<M>())
-            .find(|u| u.vr == vr)
-            .ok_or_else(|| {
-                FmiError::error(format!(
-                    "{} is not an output or a state derivative, so it has no declared dependencies",
-                    v.name
-                ))
-            })
+        crate::structure::unknown_of::<M>(vr).ok_or_else(|| {
+            FmiError::error(format!(
+                "{} is not an output or a state derivative, so it has no declared dependencies",
+                v.name
+            ))
+        })
     }
 
     /// `fmi2GetString` / `fmi2SetString`: the table has no String variables, so any value

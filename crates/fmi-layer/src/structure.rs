@@ -50,6 +50,36 @@ pub fn outputs<M: Model>() -> Vec<Unknown> {
         .collect()
 }
 
+/// The dependencies of unknown `vr` (an output or a state derivative), `None` for any other
+/// value reference. The unknowns of `M` are built once per model type and process, then looked
+/// up: an importer asks for each unknown's dependencies in turn (FMI 3.0
+/// `fmi3GetNumberOfVariableDependencies` and `fmi3GetVariableDependencies`, twice per unknown).
+pub fn unknown_of<M: Model>(vr: u32) -> Option<Unknown> {
+    use std::any::TypeId;
+    use std::sync::{Arc, Mutex, OnceLock};
+    type Known = Vec<(TypeId, Arc<[Unknown]>)>;
+    static KNOWN: OnceLock<Mutex<Known>> = OnceLock::new();
+    let id = TypeId::of::<M>();
+    let all = {
+        let mut list = KNOWN
+            .get_or_init(|| Mutex::new(Vec::new()))
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        match list.iter().find(|(t, _)| *t == id) {
+            Some((_, all)) => Arc::clone(all),
+            None => {
+                let all: Arc<[Unknown]> = outputs::<M>()
+                    .into_iter()
+                    .chain(derivatives::<M>())
+                    .collect();
+                list.push((id, Arc::clone(&all)));
+                all
+            }
+        }
+    };
+    all.iter().find(|u| u.vr == vr).cloned()
+}
+
 /// The state derivatives, in the order of the continuous states, each with its dependencies.
 pub fn derivatives<M: Model>() -> Vec<Unknown> {
     M::info()
