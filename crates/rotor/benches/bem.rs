@@ -2,7 +2,8 @@
 //! cold (a first evaluation: [`Rotor::loads`]) and warm (a step of a co-simulation:
 //! [`Rotor::loads_warm`] along an input trajectory sampled every 10 ms).
 //! Run with `cargo bench -p rotor --bench bem` (`BEM_TOLERANCE=1e-8` to try another
-//! `bem_tolerance`, `BEM_BENCH_SCALE=100` for fewer repetitions, e.g. under callgrind).
+//! `bem_tolerance`, `BEM_BENCH_SCALE=100` for fewer repetitions and `BEM_BENCH_ELEMENTS=40` for
+//! one span size, e.g. under callgrind).
 //! Prints figures; asserts nothing on time.
 //! Wall clock and on-CPU time are both printed: on a shared machine the first counts the time
 //! other processes hold the core, the second does not (it still feels their cache traffic).
@@ -77,7 +78,14 @@ fn main() {
         ("above rated  v = 18, w = 1.95, pitch 15", 18.0, 1.95, 15.0),
         ("high pitch   v = 4, w = 2.3, pitch 15   ", 4.0, 2.3, 15.0),
     ];
-    for n in [40, 100] {
+    // `BEM_BENCH_ELEMENTS=40` to run one span size only (e.g. under callgrind).
+    let only: Option<i32> = std::env::var("BEM_BENCH_ELEMENTS")
+        .ok()
+        .and_then(|s| s.parse().ok());
+    for n in [40, 100]
+        .into_iter()
+        .filter(|n| only.is_none_or(|o| o == *n))
+    {
         let params = RotorParameters {
             n_elements: n,
             bem_tolerance: std::env::var("BEM_TOLERANCE")
@@ -123,6 +131,9 @@ fn main() {
         }
     }
 
+    if only.is_some() {
+        return;
+    }
     let params = RotorParameters::default();
     let inflow = Inflow {
         v: 11.5,

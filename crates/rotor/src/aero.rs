@@ -367,7 +367,13 @@ fn prandtl_factor(f: f64, abs_sin_phi: f64) -> f64 {
     if abs_sin_phi == 0.0 {
         return 1.0;
     }
-    let y = (-f / abs_sin_phi).exp().clamp(0.0, 1.0);
+    prandtl_from_exponential((-f / abs_sin_phi).exp())
+}
+
+/// [`prandtl_factor`] from its exponential `y = exp(−f / |sin φ|)`: `(2/π) acos(y)`.
+#[inline(always)]
+fn prandtl_from_exponential(y: f64) -> f64 {
+    let y = y.clamp(0.0, 1.0);
     if y <= ASIN_SERIES_MAX {
         let y2 = y * y;
         let asin = y * (1.0 + y2 * (1.0 / 6.0 + y2 * (3.0 / 40.0 + y2 * (5.0 / 112.0))));
@@ -545,6 +551,11 @@ fn sincos_near(phi: f64, (phi0, s0, c0): (f64, f64, f64)) -> Option<(f64, f64)> 
         c0 - c0 * one_minus_cos_d - s0 * sin_d,
     ))
 }
+
+/// Largest `|φ − φ₀|` (rad) for which the second point of the warm pair takes `sin φ`, `cos φ`
+/// and the exponentials of Prandtl's factor from the first one by short series (2⁻¹⁶; the pair
+/// is `0.9 bem_tolerance` apart, 9e-7 rad by default): [`Station::residual_beside`].
+const PAIR_SERIES_MAX: f64 = 1.0 / 65536.0;
 
 /// `sin φ`, `cos φ` and the loss factor at one bracket end, per station.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -823,6 +834,79 @@ impl Station {
         self.residual_at(polar, op, phi, sc, loss)
     }
 
+    /// [`Station::residual`] that also returns `exp(−f / |sin φ|)` of the tip and hub factors
+    /// where they enter (0 where they do not), for [`Station::residual_beside`]. The same
+    /// operations as [`Station::residual`], so the same values.
+    #[inline(always)]
+    fn residual_with_exponentials(
+        &self,
+        polar: &Polar,
+        op: &Operating,
+        phi: f64,
+        anchor: &Cell<Option<(f64, f64, f64)>>,
+    ) -> (f64, Trial, [f64; 2]) {
+        let sc = match anchor.get().and_then(|a| sincos_near(phi, a)) {
+            Some(sc) => sc,
+            None => {
+                let (s, c) = libm::sincos(phi);
+                anchor.set(Some((phi, s, c)));
+                (s, c)
+            }
+        };
+        let abs_sin = sc.0.abs();
+        let mut ys = [0.0; 2];
+        let mut loss = [1.0; 2];
+        for (k, f) in [self.tip, self.hub].into_iter().enumerate() {
+            if f > 0.0 && f < LOSS_EXPONENT_NEGLIGIBLE * abs_sin {
+                ys[k] = (-f / abs_sin).exp();
+                loss[k] = prandtl_from_exponential(ys[k]);
+            }
+        }
+        let (fx, t) = self.residual_at(polar, op, phi, sc, loss[0] * loss[1]);
+        (fx, t, ys)
+    }
+
+    /// Ning's residual at `phi` next to a point `phi0` evaluated just before (its trial `t0`
+    /// and exponentials `ys0` from [`Station::residual_with_exponentials`]), for the second
+    /// point of the warm pair: with `δ = φ − φ₀`, `|δ| ≤ 2⁻¹⁶`, `sin φ`, `cos φ` by angle
+    /// addition with `sin δ = δ − δ³/6`, `1 − cos δ = δ²/2` (remainders `δ⁵/120`, `δ⁴/24`, below
+    /// 2e-21), and each `exp(−f/|sin φ|) = exp(−f/|sin φ₀|) · exp(τ)`, `τ = f (|sin φ| − |sin φ₀|)
+    /// / (|sin φ| |sin φ₀|)`, with `exp τ = 1 + τ + τ²/2 + τ³/6` where `|τ| ≤ 2⁻¹⁶` (remainder
+    /// below 2.2e-21 relative), the library `exp` otherwise. The same quantity as
+    /// [`Station::residual`] to rounding, without its `exp` and angle-addition series.
+    /// `None` when `|δ| > 2⁻¹⁶`.
+    #[inline(always)]
+    fn residual_beside(
+        &self,
+        polar: &Polar,
+        op: &Operating,
+        phi: f64,
+        (phi0, t0, ys0): (f64, &Trial, [f64; 2]),
+    ) -> Option<(f64, Trial)> {
+        let d = phi - phi0;
+        if d.abs() > PAIR_SERIES_MAX {
+            return None;
+        }
+        let sin_d = d * (1.0 - d * d * (1.0 / 6.0));
+        let one_minus_cos_d = 0.5 * d * d;
+        let s = t0.sin - t0.sin * one_minus_cos_d + t0.cos * sin_d;
+        let c = t0.cos - t0.cos * one_minus_cos_d - t0.sin * sin_d;
+        let (abs_sin, abs_sin0) = (s.abs(), t0.sin.abs());
+        let mut loss = [1.0; 2];
+        for (k, f) in [self.tip, self.hub].into_iter().enumerate() {
+            if f > 0.0 && f < LOSS_EXPONENT_NEGLIGIBLE * abs_sin {
+                let tau = f * (abs_sin - abs_sin0) / (abs_sin * abs_sin0);
+                let y = if ys0[k] > 0.0 && tau.abs() <= PAIR_SERIES_MAX {
+                    ys0[k] * (1.0 + tau * (1.0 + tau * 0.5 * (1.0 + tau * (1.0 / 3.0))))
+                } else {
+                    (-f / abs_sin).exp()
+                };
+                loss[k] = prandtl_from_exponential(y);
+            }
+        }
+        Some(self.residual_at(polar, op, phi, (s, c), loss[0] * loss[1]))
+    }
+
     /// Loads at inflow angle `phi` with sine and cosine `(s, c)`, induction `a`, `a'` and
     /// coefficients `cl`, `cd`.
     #[allow(clippy::too_many_arguments)]
@@ -1011,7 +1095,9 @@ impl Station {
                         let d = WARM_PAIR_FRACTION * p.bem_tolerance;
                         let far = w.phi + step + d.copysign(step);
                         if inside(far, &bracket) && evaluations < cap {
-                            let pf = point(far);
+                            let (fx, data, ys) =
+                                self.residual_with_exponentials(polar, op, far, &anchor);
+                            let pf = Point { x: far, fx, data };
                             narrow(&mut bracket, pf);
                             evaluations += 1;
                             let near = w.phi + step - d.copysign(step);
@@ -1019,7 +1105,15 @@ impl Station {
                                 && inside(near, &bracket)
                                 && evaluations < cap
                             {
-                                let pn = point(near);
+                                let pn = match self.residual_beside(
+                                    polar,
+                                    op,
+                                    near,
+                                    (far, &pf.data, ys),
+                                ) {
+                                    Some((fx, data)) => Point { x: near, fx, data },
+                                    None => point(near),
+                                };
                                 evaluations += 1;
                                 if (pn.fx < 0.0) == (g.fx < 0.0) {
                                     // [near, far] brackets the root and is 0.9 bem_tolerance
@@ -1428,5 +1522,69 @@ mod tests {
             }
         }
         assert!(sincos_near(0.5 + 1.01 * TRIG_SERIES_MAX, (0.5, 0.0, 1.0)).is_none());
+    }
+
+    /// The warm pair's second point (`Station::residual_beside`: short series from the first
+    /// point) against the same residual with the library's `sincos` and `exp` (`Station::loss`),
+    /// over the span with tip and hub loss, φ across Ning's first bracket and `δ` up to 2⁻¹⁶.
+    #[test]
+    fn pair_series_residual_is_the_library_residual_to_rounding() {
+        let p = RotorParameters {
+            hub_loss: true,
+            n_elements: 20,
+            ..Default::default()
+        };
+        let polar = p.polar;
+        let inflow = Inflow {
+            v: 11.5,
+            omega: 1.95,
+            pitch: 0.05,
+        };
+        let mut compared_loss = 0;
+        for i in 0..p.n_elements {
+            let st = Station::new(&p, i);
+            let op = st.operating(&inflow, libm::sincos(inflow.pitch));
+            for k in 1..200 {
+                let phi0 = 0.005 + 1.5 * f64::from(k) / 200.0;
+                let anchor = Cell::new(None);
+                let (_, t0, ys0) = st.residual_with_exponentials(&polar, &op, phi0, &anchor);
+                for d in [-1.0, -0.3, -9e-7 * 65536.0, 0.02, 0.6, 1.0] {
+                    let phi = phi0 + d * PAIR_SERIES_MAX;
+                    let (f, t) = st
+                        .residual_beside(&polar, &op, phi, (phi0, &t0, ys0))
+                        .expect("within the series' range");
+                    let (se, ce) = libm::sincos(phi);
+                    let loss = st.loss(se.abs());
+                    let (fe, _) = st.residual_at(&polar, &op, phi, (se, ce), loss);
+                    let at = format!("element {i}, φ₀ = {phi0}, δ = {}", phi - phi0);
+                    assert!((t.sin - se).abs() <= 2.0 * f64::EPSILON, "sin at {at}");
+                    assert!((t.cos - ce).abs() <= 2.0 * f64::EPSILON, "cos at {at}");
+                    // Rounding of y = exp(−f/|sin φ|) (a few ulp, either way) moves
+                    // F = (2/π) acos(y) by (2/π) y / √(1 − y²) per unit of relative error.
+                    let conditioning: f64 = ys0
+                        .iter()
+                        .map(|&y| 2.0 / PI * y / (1.0 - y * y).sqrt())
+                        .sum();
+                    assert!(
+                        (t.loss - loss).abs() <= 8.0 * f64::EPSILON * (loss + conditioning),
+                        "F at {at}: {} vs {loss}",
+                        t.loss
+                    );
+                    assert!(
+                        (f - fe).abs() <= 1e-12 * (1.0 + fe.abs()),
+                        "residual at {at}: {f} vs {fe}"
+                    );
+                    compared_loss += usize::from(loss < 1.0 - 1e-9);
+                }
+            }
+        }
+        // The loss factors were really exercised (tip and hub elements, F < 1).
+        assert!(compared_loss > 1000, "{compared_loss}");
+        let st = Station::new(&p, 0);
+        let op = st.operating(&inflow, (0.0, 1.0));
+        let (_, t0, ys0) = st.residual_with_exponentials(&polar, &op, 0.5, &Cell::new(None));
+        assert!(st
+            .residual_beside(&polar, &op, 0.5 + 1.01 * PAIR_SERIES_MAX, (0.5, &t0, ys0))
+            .is_none());
     }
 }
