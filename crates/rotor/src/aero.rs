@@ -1023,14 +1023,14 @@ impl Station {
 
     /// Solve the element at `inflow` (module docs: Ning's bracket, Brent's method). Inside
     /// Ning's first bracket the search starts from `warm` (this element's solution at the
-    /// previous evaluation) when usable, else from `hint` (extrapolated from the neighbouring
+    /// previous evaluation) when usable, else from `hints` (extrapolated from the neighbouring
     /// elements). Returns the hint for the next element and the next evaluation.
     fn solve(
         &self,
         p: &RotorParameters,
         op: &Operating,
         inflow: &Inflow,
-        hint: Option<Hint>,
+        hints: &Hints,
         warm: Option<Hint>,
     ) -> (ElementSolution, Option<Hint>) {
         if !(p.induction && inflow.v > 0.0 && inflow.omega > 0.0) {
@@ -1139,7 +1139,11 @@ impl Station {
                     }
                 }
             }
-            let cold_hint = hint.filter(|h| h.phi > PHI_EPSILON && h.phi < FRAC_PI_2);
+            // The neighbours' extrapolation only where it is used (not after a warm start).
+            let cold_hint = (!warm_used)
+                .then(|| hints.extrapolated())
+                .flatten()
+                .filter(|h| h.phi > PHI_EPSILON && h.phi < FRAC_PI_2);
             if let (false, Some(h), true) = (warm_used, cold_hint, lo.fx * hi.fx < 0.0) {
                 if evaluations + 2 <= cap {
                     let g = point(h.phi);
@@ -1327,7 +1331,7 @@ impl RotorParameters {
     pub fn solve_element(&self, i: i32, inflow: &Inflow) -> ElementSolution {
         let s = Station::new(self, i);
         let op = s.operating(inflow, libm::sincos(inflow.pitch));
-        s.solve(self, &op, inflow, None, None).0
+        s.solve(self, &op, inflow, &Hints::default(), None).0
     }
 
     /// Every element's solution at `inflow`.
@@ -1487,7 +1491,7 @@ impl Rotor {
                 }
             };
             let previous = warm.as_deref().and_then(|w| w.hints[i]);
-            let (e, next) = s.solve(&self.params, &op, inflow, hints.extrapolated(), previous);
+            let (e, next) = s.solve(&self.params, &op, inflow, &hints, previous);
             if let Some(w) = warm.as_deref_mut() {
                 w.hints[i] = next;
             }
