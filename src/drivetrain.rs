@@ -115,10 +115,10 @@ pub struct Drivetrain {
     state_part: Cell<Option<StatePart>>,
 }
 
-/// The model of one parameter set: chain, state space, step limits and modal basis.
+/// The model of one parameter set: chain, state space, step limits and modal basis (the cache
+/// of [`assemble`] keys it by its parameters).
 #[derive(Debug, Clone)]
 struct Assembled {
-    params: Parameters,
     chain: Chain,
     system: StateSpace,
     rho: f64,
@@ -134,7 +134,6 @@ impl Assembled {
         let system = StateSpace::new(&chain, params.beta)?;
         check_output_bounds(&system)?;
         Ok(Self {
-            params: *params,
             rho: rk4::spectral_radius(&system, params.beta),
             exact_limit: exact::max_step(&system),
             modal: ModalBasis::new(&system, params.beta, Kernel::detect()),
