@@ -1,11 +1,12 @@
 //! A running drive-train simulation: parameters, assembled model, state and inputs.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::fmt;
 use std::sync::Arc;
 
 use nalgebra::DVector;
 
+use crate::model::cache::Recent;
 use crate::model::chain::Chain;
 use crate::model::geometry::Ratios;
 use crate::model::params::{ParameterError, Parameters, SolverKind};
@@ -203,17 +204,26 @@ fn check_output_bounds(system: &StateSpace) -> Result<(), Error> {
     Ok(())
 }
 
-/// The models of the last few parameter sets assembled in this process (see
-/// [`crate::model::cache`]).
-static ASSEMBLED: std::sync::Mutex<crate::model::cache::Recent<Parameters, Assembled, 8>> =
-    std::sync::Mutex::new(crate::model::cache::Recent::new());
+thread_local! {
+    /// The models of the last few parameter sets assembled on this thread (see
+    /// [`crate::model::cache`]). Thread-local rather than a process-wide `static`: a thread-local
+    /// with a destructor is freed when its thread ends and keeps the library mapped until then,
+    /// whereas the heap a `static` points to is lost when an importer `dlclose`s the FMU
+    /// (valgrind's life cycle in `scripts/robustness.sh` unloads it and counts that as a leak).
+    static ASSEMBLED: RefCell<Recent<Parameters, Assembled, 8>> = const { RefCell::new(Recent::new()) };
+}
 
-/// The model of `params` (validated), shared with earlier simulations of equal parameters
-/// (compared with `==`, so NaN never matches). Assembly is deterministic, so sharing changes no
-/// result; it spares an importer (or a fuzzer) that instantiates, resets, restores or
+/// The model of `params` (validated), shared with earlier simulations of equal parameters on
+/// this thread (compared with `==`, so NaN never matches). Assembly is deterministic, so sharing
+/// changes no result; it spares an importer (or a fuzzer) that instantiates, resets, restores or
 /// initializes a few parameter sets over and over the eigenproblem and the matrices.
 fn assemble(params: &Parameters) -> Result<Arc<Assembled>, Error> {
-    crate::model::cache::shared(&ASSEMBLED, params, || Assembled::new(params))
+    if let Some(model) = ASSEMBLED.with(|cache| cache.borrow_mut().get(params)) {
+        return Ok(model);
+    }
+    let model = Arc::new(Assembled::new(params)?);
+    ASSEMBLED.with(|cache| cache.borrow_mut().insert(*params, Arc::clone(&model)));
+    Ok(model)
 }
 
 impl Drivetrain {

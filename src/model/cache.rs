@@ -1,4 +1,5 @@
-//! A small process-wide cache of models assembled from parameter sets.
+//! A small cache of models assembled from parameter sets ([`Recent`]; the drivetrain keeps one
+//! per thread, see `assemble` in `src/drivetrain.rs` for why not a `static`).
 //!
 //! Assembling a model (chain, state space, eigenproblem, modal basis, step limits) costs some
 //! 80 000 instructions; it depends on the parameters alone and is deterministic, so two
