@@ -499,6 +499,22 @@ impl Drivetrain {
         rk4::substeps(self.model.rho, h)
     }
 
+    /// `h`, or the shorter step that takes RK4 (`solver = 2`) `budget` sub-steps where `h`
+    /// would take more and still be accepted (at most [`rk4::MAX_SUBSTEPS`]); `h` itself for
+    /// the exact solver and for a step beyond the limit (which the step refuses). For drivers
+    /// that bound the work per step, such as the fuzz harnesses.
+    pub fn step_within_rk4_budget(&self, h: f64, budget: usize) -> f64 {
+        if self.params.solver != SolverKind::Rk4 {
+            return h;
+        }
+        let n = self.rk4_substeps(h);
+        if n > budget && n <= rk4::MAX_SUBSTEPS {
+            h * (budget as f64 / n as f64)
+        } else {
+            h
+        }
+    }
+
     /// All outputs now.
     pub fn outputs(&self) -> Outputs {
         Outputs::from_array(self.output_values())

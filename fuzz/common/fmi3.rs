@@ -519,18 +519,9 @@ impl Fmu3 {
     /// sub-steps and be accepted (as `harness::Fmu::bound_step`). Any other step, and every
     /// step through a loaded library, is `h` itself.
     pub fn bound_step(&self, h: f64) -> f64 {
-        let sim = self.instance().and_then(|i| i.model().drivetrain());
-        match sim {
-            Some(sim) if sim.parameters().solver == gearbox::model::params::SolverKind::Rk4 => {
-                let n = sim.rk4_substeps(h);
-                if n > RK4_SUBSTEP_BUDGET3 && n <= gearbox::solver::rk4::MAX_SUBSTEPS {
-                    h * (RK4_SUBSTEP_BUDGET3 as f64 / n as f64)
-                } else {
-                    h
-                }
-            }
-            _ => h,
-        }
+        self.instance()
+            .and_then(|i| i.model().drivetrain())
+            .map_or(h, |sim| sim.step_within_rk4_budget(h, RK4_SUBSTEP_BUDGET3))
     }
 
     /// No logger contract violation and no caught panic so far.
