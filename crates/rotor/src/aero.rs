@@ -526,6 +526,11 @@ const WARM_PAIR_FRACTION: f64 = 0.45;
 /// is solved as cold.
 const WARM_STEP_MAX: f64 = 0.01;
 
+/// Pairs of points the warm start places before it leaves the element to Brent's method: the
+/// first about the Newton estimate, each further one about a secant estimate from the points
+/// the last pair left.
+const WARM_ROUNDS: usize = 3;
+
 /// Largest `|φ − φ₀|` (rad) for which `sin φ`, `cos φ` come from those at `φ₀` by angle addition
 /// with the Taylor series of `sin δ`, `cos δ` ([`sincos_near`]).
 const TRIG_SERIES_MAX: f64 = 1.0 / 32.0;
@@ -1090,51 +1095,67 @@ impl Station {
                     if warm_used && g.fx != 0.0 {
                         // The Newton estimate is usually within bem_tolerance of the root; a
                         // pair of points ±0.45 bem_tolerance about it then brackets the root
-                        // within Brent's stopping rule. The far one first: when the estimate
-                        // fell short, it is the one that narrows.
+                        // within Brent's stopping rule. The far one first (beyond the estimate,
+                        // seen from the last point): when the estimate fell short, it is the
+                        // one that narrows. A pair that misses gives a secant estimate from the
+                        // points at hand, for up to WARM_ROUNDS pairs in all; every point lies
+                        // inside the bracket, which each one narrows.
                         let d = WARM_PAIR_FRACTION * p.bem_tolerance;
-                        let far = w.phi + step + d.copysign(step);
-                        if inside(far, &bracket) && evaluations < cap {
+                        let mut from = g;
+                        let mut estimate = w.phi + step;
+                        let mut toward = step;
+                        for _ in 0..WARM_ROUNDS {
+                            let far = estimate + d.copysign(toward);
+                            if !(inside(far, &bracket) && evaluations < cap) {
+                                break;
+                            }
                             let (fx, data, ys) =
                                 self.residual_with_exponentials(polar, op, far, &anchor);
                             let pf = Point { x: far, fx, data };
                             narrow(&mut bracket, pf);
                             evaluations += 1;
-                            let near = w.phi + step - d.copysign(step);
-                            if (pf.fx < 0.0) != (g.fx < 0.0)
-                                && inside(near, &bracket)
-                                && evaluations < cap
-                            {
-                                let pn = match self.residual_beside(
-                                    polar,
-                                    op,
-                                    near,
-                                    (far, &pf.data, ys),
-                                ) {
+                            if (pf.fx < 0.0) == (from.fx < 0.0) {
+                                // Short: the root lies beyond `far`; the secant through the
+                                // last point and `far` extrapolates to it.
+                                estimate = far - pf.fx * (far - from.x) / (pf.fx - from.fx);
+                                toward = estimate - far;
+                                from = pf;
+                                continue;
+                            }
+                            let near = estimate - d.copysign(toward);
+                            if !(inside(near, &bracket) && evaluations < cap) {
+                                break;
+                            }
+                            let pn =
+                                match self.residual_beside(polar, op, near, (far, &pf.data, ys)) {
                                     Some((fx, data)) => Point { x: near, fx, data },
                                     None => point(near),
                                 };
-                                evaluations += 1;
-                                if (pn.fx < 0.0) == (g.fx < 0.0) {
-                                    // [near, far] brackets the root and is 0.9 bem_tolerance
-                                    // wide: Brent's method would stop here at once and return
-                                    // the end with the smaller |R|; so does this.
-                                    let (r, o) = if pn.fx.abs() < pf.fx.abs() {
-                                        (pn, pf)
-                                    } else {
-                                        (pf, pn)
-                                    };
-                                    return self.finish(
-                                        p,
-                                        op,
-                                        inflow,
-                                        &r,
-                                        (o.x, o.fx),
-                                        (evaluations, true),
-                                    );
-                                }
-                                narrow(&mut bracket, pn);
+                            evaluations += 1;
+                            narrow(&mut bracket, pn);
+                            if (pn.fx < 0.0) == (from.fx < 0.0) {
+                                // [near, far] brackets the root and is 0.9 bem_tolerance
+                                // wide: Brent's method would stop here at once and return
+                                // the end with the smaller |R|; so does this.
+                                let (r, o) = if pn.fx.abs() < pf.fx.abs() {
+                                    (pn, pf)
+                                } else {
+                                    (pf, pn)
+                                };
+                                return self.finish(
+                                    p,
+                                    op,
+                                    inflow,
+                                    &r,
+                                    (o.x, o.fx),
+                                    (evaluations, true),
+                                );
                             }
+                            // Past: the root lies between the last point and `near`; the
+                            // secant between them interpolates it.
+                            estimate = near - pn.fx * (near - from.x) / (pn.fx - from.fx);
+                            toward = estimate - near;
+                            from = pn;
                         }
                     }
                 }
