@@ -2,7 +2,8 @@
 # Robustness checks of Gearbox.fmu beyond `cargo test` (tests/conformance.rs, tests/robustness.rs):
 #   1. a bare C importer (scripts/robustness/lifecycle.c, gcc) dlopens the built binary and runs a
 #      full life cycle under valgrind memcheck (--error-exitcode=1 --leak-check=full), then
-#      natively with 10,000 instantiate/free cycles and an RSS-growth limit;
+#      natively with 10,000 instantiate/free cycles and an RSS-growth limit; the Rotor and
+#      Generator binaries loaded, instantiated, freed and unloaded under valgrind;
 #   2. each cargo-fuzz target for FUZZ_SECONDS (default 20) from its corpus.
 # Needs: gcc, valgrind, cargo-fuzz (cargo install cargo-fuzz --locked); uses RUSTC_BOOTSTRAP=1
 # because cargo-fuzz passes nightly-only flags. Run scripts/setup.sh (or cargo build --release) first.
@@ -44,6 +45,26 @@ echo "== 10,000 instantiate/free cycles natively, RSS growth < 2048 KiB"
 # One instance is tens of KiB (model, discretisation cache, a snapshot): a leak of one instance
 # per cycle would be hundreds of MiB, of 200 bytes per cycle 2 MiB.
 "$out/lifecycle" "$so" "$guid" 10000 2048
+
+echo "== valgrind memcheck: load, instantiate, free, unload, 3 times, for Rotor and Generator"
+# Heap that a binary keeps only from static memory is lost at each dlclose.
+gcc -std=c11 -O1 -g -Wall -Wextra -Werror -I"$headers" scripts/robustness/reload.c -o "$out/reload" -ldl
+for m in Rotor Generator; do
+  crate=$(echo "$m" | tr 'A-Z' 'a-z')
+  if [ -f "target/fmu/$m.fmu" ] && command -v unzip >/dev/null; then
+    unzip -o -q -j "target/fmu/$m.fmu" "binaries/linux64/$m.so" -d "$out" && lib="$out/$m.so"
+    mguid=$(unzip -p "target/fmu/$m.fmu" modelDescription.xml | sed -n 's/.*guid="\([^"]*\)".*/\1/p' | head -1)
+  else
+    cargo build --release -q -p "$crate-fmu"
+    lib="target/release/lib${crate}_fmu.so"
+    # the binary names its GUID when it refuses another one
+    mguid=$("$out/reload" "$lib" "{}" 1 2>&1 | sed -n 's/.*this binary has \({[^}]*}\).*/\1/p' | head -1)
+  fi
+  valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,possible \
+    --log-file="$out/valgrind-reload-$m.log" "$out/reload" "$lib" "$mguid" 3 \
+    || { cat "$out/valgrind-reload-$m.log"; exit 1; }
+  grep -E "definitely|in use at exit" "$out/valgrind-reload-$m.log" | sed "s/^==[0-9]*== */valgrind $m: /"
+done
 
 if [ -n "${SKIP_FUZZ:-}" ]; then exit 0; fi
 command -v cargo-fuzz >/dev/null || { echo "cargo-fuzz missing: cargo install cargo-fuzz --locked"; exit 1; }

@@ -172,22 +172,33 @@ pub fn interface_hash<M: Model>() -> u128 {
 /// The GUID of `M`, formatted `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` (lower-case hex).
 /// Hashed once per model type and process (every instantiation compares it), then looked up.
 pub fn guid<M: Model>() -> String {
+    format_guid(interface_hash_cached::<M>())
+}
+
+/// Model types whose interface hash [`guid`] keeps (an FMU binary holds one or two).
+const GUID_CACHE_TYPES: usize = 8;
+
+/// [`interface_hash`] of `M`, computed once per model type and process. The cache is a
+/// fixed array in static memory, without heap: an importer may `dlclose` the FMU binary, and
+/// heap that only a static points to would then be lost. Beyond [`GUID_CACHE_TYPES`] types
+/// (only in test binaries) the hash is computed at each call.
+fn interface_hash_cached<M: Model>() -> u128 {
     use std::any::TypeId;
-    use std::sync::{Mutex, OnceLock};
-    // A short list, not a HashMap: the FMU binary holds one model type, and std's HashMap seeds
-    // itself from the operating system's random source.
-    static KNOWN: OnceLock<Mutex<Vec<(TypeId, String)>>> = OnceLock::new();
+    use std::sync::Mutex;
+    static KNOWN: Mutex<[Option<(TypeId, u128)>; GUID_CACHE_TYPES]> =
+        Mutex::new([None; GUID_CACHE_TYPES]);
     let id = TypeId::of::<M>();
-    let known = KNOWN.get_or_init(|| Mutex::new(Vec::new()));
-    let mut list = known
+    let mut list = KNOWN
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
-    if let Some((_, g)) = list.iter().find(|(t, _)| *t == id) {
-        return g.clone();
+    if let Some((_, h)) = list.iter().flatten().find(|(t, _)| *t == id) {
+        return *h;
     }
-    let g = format_guid(interface_hash::<M>());
-    list.push((id, g.clone()));
-    g
+    let h = interface_hash::<M>();
+    if let Some(free) = list.iter_mut().find(|e| e.is_none()) {
+        *free = Some((id, h));
+    }
+    h
 }
 
 /// Format 128 bits as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.

@@ -51,32 +51,42 @@ pub fn outputs<M: Model>() -> Vec<Unknown> {
 }
 
 /// The dependencies of unknown `vr` (an output or a state derivative), `None` for any other
-/// value reference. The unknowns of `M` are built once per model type and process, then looked
+/// value reference. The unknowns of `M` are built once per model type and thread, then looked
 /// up: an importer asks for each unknown's dependencies in turn (FMI 3.0
 /// `fmi3GetNumberOfVariableDependencies` and `fmi3GetVariableDependencies`, twice per unknown).
+/// The cache is thread-local rather than static: its heap is freed with the thread, while heap
+/// that only a static points to is lost when an importer `dlclose`s the FMU binary.
 pub fn unknown_of<M: Model>(vr: u32) -> Option<Unknown> {
     use std::any::TypeId;
-    use std::sync::{Arc, Mutex, OnceLock};
-    type Known = Vec<(TypeId, Arc<[Unknown]>)>;
-    static KNOWN: OnceLock<Mutex<Known>> = OnceLock::new();
+    use std::cell::RefCell;
+    use std::rc::Rc;
+    type Known = Vec<(TypeId, Rc<[Unknown]>)>;
+    thread_local! {
+        static KNOWN: RefCell<Known> = const { RefCell::new(Vec::new()) };
+    }
     let id = TypeId::of::<M>();
-    let all = {
-        let mut list = KNOWN
-            .get_or_init(|| Mutex::new(Vec::new()))
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        match list.iter().find(|(t, _)| *t == id) {
-            Some((_, all)) => Arc::clone(all),
-            None => {
-                let all: Arc<[Unknown]> = outputs::<M>()
-                    .into_iter()
-                    .chain(derivatives::<M>())
-                    .collect();
-                list.push((id, Arc::clone(&all)));
-                all
+    let all = KNOWN
+        .try_with(|known| {
+            let mut list = known.borrow_mut();
+            match list.iter().find(|(t, _)| *t == id) {
+                Some((_, all)) => Rc::clone(all),
+                None => {
+                    let all: Rc<[Unknown]> = outputs::<M>()
+                        .into_iter()
+                        .chain(derivatives::<M>())
+                        .collect();
+                    list.push((id, Rc::clone(&all)));
+                    all
+                }
             }
-        }
-    };
+        })
+        // During the thread's own teardown the cache is gone: build the list for this call.
+        .unwrap_or_else(|_| {
+            outputs::<M>()
+                .into_iter()
+                .chain(derivatives::<M>())
+                .collect()
+        });
     all.iter().find(|u| u.vr == vr).cloned()
 }
 
