@@ -1,6 +1,7 @@
 //! Figures of the BEM rotor: µs per rotor evaluation and residual evaluations per element,
 //! cold (a first evaluation: [`Rotor::loads`]) and warm (a step of a co-simulation:
-//! [`Rotor::loads_warm`] along an input trajectory sampled every 10 ms).
+//! [`Rotor::loads_warm`] along an input trajectory sampled every 10 ms, with the pitch moving
+//! ±0.5° as above rated and held as below rated at fine pitch).
 //! Run with `cargo bench -p rotor --bench bem` (`BEM_TOLERANCE=1e-8` to try another
 //! `bem_tolerance`, `BEM_BENCH_SCALE=100` for fewer repetitions and `BEM_BENCH_ELEMENTS=40` for
 //! one span size, e.g. under callgrind).
@@ -109,25 +110,37 @@ fn main() {
                 l.iterations_max,
                 l.converged
             );
-            // Warm: consecutive steps of the trajectory, each started from the last.
-            let mut warm = WarmStart::new();
-            let mut k = 0u32;
-            let (mut evals, mut steps, mut max, mut converged) = (0u64, 0u64, 0, true);
-            let (wall, cpu) = best_us(20_000, || {
-                k = k.wrapping_add(1);
-                let l = rotor
-                    .loads_warm(black_box(&trajectory(v, omega, pitch, k)), &mut warm)
-                    .expect("valid inflow");
-                evals += u64::from(l.iterations_total);
-                steps += 1;
-                max = max.max(l.iterations_max);
-                converged &= l.converged;
-                black_box(l);
-            });
-            println!(
-                "  {name} warm: {wall:6.2} µs wall, {cpu:6.2} µs on CPU per evaluation, {:5.2} residual evaluations/element (max {max}), converged {converged}",
-                evals as f64 / steps as f64 / f64::from(n),
-            );
+            // Warm: consecutive steps of the trajectory, each started from the last; with the
+            // pitch moving (above rated) and held (below rated at fine pitch).
+            for held in [false, true] {
+                let mut warm = WarmStart::new();
+                let mut k = 0u32;
+                let (mut evals, mut steps, mut max, mut converged) = (0u64, 0u64, 0, true);
+                let (wall, cpu) = best_us(20_000, || {
+                    k = k.wrapping_add(1);
+                    let mut i = trajectory(v, omega, pitch, k);
+                    if held {
+                        i.pitch = pitch;
+                    }
+                    let l = rotor
+                        .loads_warm(black_box(&i), &mut warm)
+                        .expect("valid inflow");
+                    evals += u64::from(l.iterations_total);
+                    steps += 1;
+                    max = max.max(l.iterations_max);
+                    converged &= l.converged;
+                    black_box(l);
+                });
+                let label = if held {
+                    "warm, pitch held "
+                } else {
+                    "warm, pitch moving"
+                };
+                println!(
+                    "  {name} {label}: {wall:6.2} µs wall, {cpu:6.2} µs on CPU per evaluation, {:5.2} residual evaluations/element (max {max}), converged {converged}",
+                    evals as f64 / steps as f64 / f64::from(n),
+                );
+            }
         }
     }
 

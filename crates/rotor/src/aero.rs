@@ -602,7 +602,7 @@ struct Operating {
 }
 
 /// What one residual evaluation leaves for the loads at the root.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Trial {
     sin: f64,
     cos: f64,
@@ -613,6 +613,66 @@ struct Trial {
     loss: f64,
     cl: f64,
     cd: f64,
+}
+
+/// Ning's residual at a fixed φ and pitch as a function of `1/λ_r = v / (ω r)`: `R = a − b / λ_r`
+/// with `a = sin φ · m(κ, F)` (φ > 0; `sin φ (1 − κ)` for φ < 0) and `b = cos φ − κ' cos φ`, where
+/// `κ`, `κ'`, `F` and the polar depend on φ and `β = θ + pitch` only. [`Affine::at`] performs the
+/// operations of [`ning_residual_from_kappa`] in its order: the same value, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Affine {
+    a: f64,
+    b: f64,
+}
+
+impl Affine {
+    /// The parts at `phi` of a trial evaluated there.
+    #[inline(always)]
+    fn of(phi: f64, t: &Trial) -> Self {
+        Affine {
+            a: if phi > 0.0 {
+                t.sin * momentum_factor(t.kappa, t.loss)
+            } else {
+                t.sin * (1.0 - t.kappa)
+            },
+            b: t.cos - t.kappa_p_cos,
+        }
+    }
+
+    /// `R` at `1/λ_r = inv_lambda`.
+    #[inline(always)]
+    fn at(self, inv_lambda: f64) -> f64 {
+        self.a - self.b * inv_lambda
+    }
+}
+
+/// An evaluated point of one element's residual that holds while the pitch does: its trial and
+/// [`Affine`] parts, from which `R` at any `v`, `ω` follows in two operations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AtPitch {
+    trial: Trial,
+    affine: Affine,
+}
+
+impl AtPitch {
+    fn new(phi: f64, trial: Trial) -> Self {
+        AtPitch {
+            trial,
+            affine: Affine::of(phi, &trial),
+        }
+    }
+}
+
+/// What the warm start keeps of one element at the pitch [`WarmStart`] holds: Ning's first
+/// bracket ends and the previous root, evaluated at that pitch.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Fixed {
+    /// The pitch these evaluations were made at (`f64::to_bits`).
+    pitch: u64,
+    ends: Option<[AtPitch; 2]>,
+    /// The previous root's evaluation, and whether it is known to be this element's (false after
+    /// a restore, until checked against a fresh evaluation).
+    root: Option<(AtPitch, bool)>,
 }
 
 /// What a solution tells a later solve of a nearby element or operating point: its inflow angle
@@ -669,6 +729,12 @@ impl Hints {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct WarmStart {
     hints: Vec<Option<Hint>>,
+    /// The pitch (rad) of the last evaluation and the rotor the evaluations in `fixed` hold for.
+    pitch: Option<f64>,
+    params: Option<RotorParameters>,
+    /// Per element, its evaluations at one pitch: from the second evaluation at the same pitch
+    /// on (below rated, at fine pitch), the bracket ends and the start cost no evaluation.
+    fixed: Vec<Fixed>,
 }
 
 impl WarmStart {
@@ -680,6 +746,9 @@ impl WarmStart {
     /// Forget the previous solution.
     pub fn clear(&mut self) {
         self.hints.clear();
+        self.pitch = None;
+        self.params = None;
+        self.fixed.clear();
     }
 
     /// Whether a previous solution is held.
@@ -705,7 +774,64 @@ impl WarmStart {
                 .iter()
                 .map(|v| v.map(|(phi, slope)| Hint { phi, slope }))
                 .collect(),
+            pitch: None,
+            params: None,
+            fixed: Vec::new(),
         }
+    }
+
+    /// The pitch (rad) and, per element, the evaluation of the residual at the previous root
+    /// at that pitch (`[sin φ, cos φ, κ, κ' cos φ, F, C_L, C_D]`), or `None` (for serialization:
+    /// with [`WarmStart::with_roots`] a restored warm start continues bit for bit as the saved
+    /// one).
+    pub fn roots(&self) -> (Option<f64>, Vec<Option<[f64; 7]>>) {
+        let bits = self.pitch.map(f64::to_bits);
+        let roots = self
+            .fixed
+            .iter()
+            .map(|f| {
+                f.root.filter(|_| Some(f.pitch) == bits).map(|(r, _)| {
+                    let t = r.trial;
+                    [t.sin, t.cos, t.kappa, t.kappa_p_cos, t.loss, t.cl, t.cd]
+                })
+            })
+            .collect();
+        (self.pitch, roots)
+    }
+
+    /// This warm start with the evaluations of [`WarmStart::roots`]. Any values are safe: each
+    /// is used only once a fresh evaluation at the same point agrees with it to 1e-12
+    /// (otherwise the fresh one is), and a list whose length is not the number of hints is
+    /// ignored.
+    pub fn with_roots(mut self, pitch: Option<f64>, roots: &[Option<[f64; 7]>]) -> Self {
+        if roots.len() != self.hints.len() || !pitch.is_some_and(f64::is_finite) {
+            return self;
+        }
+        self.pitch = pitch;
+        self.fixed = roots
+            .iter()
+            .zip(&self.hints)
+            .map(|(r, h)| Fixed {
+                pitch: pitch.map_or(0, f64::to_bits),
+                ends: None,
+                root: match (r, h) {
+                    (Some(v), Some(h)) => {
+                        let trial = Trial {
+                            sin: v[0],
+                            cos: v[1],
+                            kappa: v[2],
+                            kappa_p_cos: v[3],
+                            loss: v[4],
+                            cl: v[5],
+                            cd: v[6],
+                        };
+                        Some((AtPitch::new(h.phi, trial), false))
+                    }
+                    _ => None,
+                },
+            })
+            .collect();
+        self
     }
 }
 
@@ -1030,17 +1156,20 @@ impl Station {
     /// Ning's first bracket the search starts from `warm` (this element's solution at the
     /// previous evaluation) when usable, else from `hints` (extrapolated from the neighbouring
     /// elements). Returns the hint for the next element and the next evaluation.
-    fn solve(
+    fn solve<const KEEP: bool>(
         &self,
         p: &RotorParameters,
         op: &Operating,
         inflow: &Inflow,
         hints: &Hints,
         warm: Option<Hint>,
+        fixed: Option<&mut Fixed>,
     ) -> (ElementSolution, Option<Hint>) {
         if !(p.induction && inflow.v > 0.0 && inflow.omega > 0.0) {
             return (self.free_stream(p, inflow), None);
         }
+        // Compiled twice: without the kept evaluations (the pitch moved) as if they did not exist.
+        let mut fixed = if KEEP { fixed } else { None };
         let polar = &p.polar;
         let anchor = Cell::new(None);
         let eval = |phi: f64| self.residual(polar, op, phi, &anchor);
@@ -1054,9 +1183,24 @@ impl Station {
             Point { x: e.phi, fx, data }
         };
         let cap = u32::try_from(p.bem_max_iterations).unwrap_or(1).max(1);
-        let mut evaluations = 2;
-        let lo = end(0);
-        let hi = end(1);
+        // The bracket ends at this pitch, from the warm start's evaluations when it holds them.
+        let at = |x: f64, e: &AtPitch| Point {
+            x,
+            fx: e.affine.at(op.inv_lambda),
+            data: e.trial,
+        };
+        let mut evaluations = 0;
+        let (lo, hi) = match fixed.as_deref().and_then(|f| f.ends) {
+            Some([l, h]) => (at(self.ends[0].phi, &l), at(self.ends[1].phi, &h)),
+            None => {
+                evaluations += 2;
+                let (lo, hi) = (end(0), end(1));
+                if let Some(f) = fixed.as_deref_mut() {
+                    f.ends = Some([AtPitch::new(lo.x, lo.data), AtPitch::new(hi.x, hi.data)]);
+                }
+                (lo, hi)
+            }
+        };
         let tol = Tolerance {
             xtol: p.bem_tolerance,
             rtol: PHI_RTOL,
@@ -1080,8 +1224,27 @@ impl Station {
             let mut warm_used = false;
             if let (Some(w), true) = (warm.filter(|w| w.usable()), lo.fx * hi.fx < 0.0) {
                 if evaluations + 2 <= cap {
-                    let g = point(w.phi);
-                    evaluations += 1;
+                    // At the previous root: from the warm start's evaluation there while the
+                    // pitch is the same (a restored one once a fresh evaluation confirms it).
+                    let root = fixed.as_deref_mut().and_then(|f| f.root.as_mut());
+                    let g = match root {
+                        Some((r, true)) => at(w.phi, r),
+                        Some((r, checked)) => {
+                            let fresh = point(w.phi);
+                            evaluations += 1;
+                            if agrees(&fresh.data, &r.trial) {
+                                *checked = true;
+                                anchor.set(None);
+                                at(w.phi, r)
+                            } else {
+                                fresh
+                            }
+                        }
+                        None => {
+                            evaluations += 1;
+                            point(w.phi)
+                        }
+                    };
                     let step = -g.fx / w.slope;
                     // Only a step of a co-simulation: a longer Newton step means the operating
                     // point jumped, where the previous root says little and could lead to
@@ -1142,7 +1305,7 @@ impl Station {
                                 } else {
                                     (pf, pn)
                                 };
-                                return self.finish(
+                                let out = self.finish(
                                     p,
                                     op,
                                     inflow,
@@ -1150,6 +1313,8 @@ impl Station {
                                     (o.x, o.fx),
                                     (evaluations, true),
                                 );
+                                keep_root(fixed, &out.1, &r);
+                                return out;
                             }
                             // Past: the root lies between the last point and `near`; the
                             // secant between them interpolates it.
@@ -1199,21 +1364,26 @@ impl Station {
             }
         };
         match brent_with(eval, x0, x1, tol, cap.saturating_sub(evaluations)) {
-            Ok(root) => self.finish(
-                p,
-                op,
-                inflow,
-                &Point {
+            Ok(root) => {
+                let r = Point {
                     x: root.x,
                     fx: root.fx,
                     data: root.data,
-                },
-                root.other,
-                (
-                    evaluations + root.evaluations,
-                    root.converged && evaluations <= cap,
-                ),
-            ),
+                };
+                let out = self.finish(
+                    p,
+                    op,
+                    inflow,
+                    &r,
+                    root.other,
+                    (
+                        evaluations + root.evaluations,
+                        root.converged && evaluations <= cap,
+                    ),
+                );
+                keep_root(fixed, &out.1, &r);
+                out
+            }
             Err(_) => {
                 // No bracket holds a sign change: no BEM solution exists at this element.
                 let mut e = self.free_stream(p, inflow);
@@ -1223,6 +1393,27 @@ impl Station {
             }
         }
     }
+}
+
+/// Keep the root's evaluation in the warm start when its hint is kept (the next solve starts
+/// there), forget it otherwise.
+fn keep_root(fixed: Option<&mut Fixed>, hint: &Option<Hint>, root: &Point<Trial>) {
+    if let Some(f) = fixed {
+        f.root = hint.map(|_| (AtPitch::new(root.x, root.data), true));
+    }
+}
+
+/// Whether two evaluations at the same point agree to 1e-12 relative in every quantity (a
+/// restored warm start's against a fresh one: they differ by rounding only).
+fn agrees(a: &Trial, b: &Trial) -> bool {
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs().max(y.abs()).max(1e-300);
+    close(a.sin, b.sin)
+        && close(a.cos, b.cos)
+        && close(a.kappa, b.kappa)
+        && close(a.kappa_p_cos, b.kappa_p_cos)
+        && close(a.loss, b.loss)
+        && close(a.cl, b.cl)
+        && close(a.cd, b.cd)
 }
 
 /// Tangential force coefficient `c_t = C_L sin φ − C_D cos φ` (drives the rotor).
@@ -1352,7 +1543,8 @@ impl RotorParameters {
     pub fn solve_element(&self, i: i32, inflow: &Inflow) -> ElementSolution {
         let s = Station::new(self, i);
         let op = s.operating(inflow, libm::sincos(inflow.pitch));
-        s.solve(self, &op, inflow, &Hints::default(), None).0
+        s.solve::<false>(self, &op, inflow, &Hints::default(), None, None)
+            .0
     }
 
     /// Every element's solution at `inflow`.
@@ -1497,7 +1689,18 @@ impl Rotor {
             if w.hints.len() != n {
                 w.hints = vec![None; n];
             }
+            // Evaluations hold for one rotor (a restored warm start names none: its evaluations
+            // are checked before use) and are kept from the second evaluation at a pitch on.
+            if w.fixed.len() != n || w.params.is_some_and(|q| q != self.params) {
+                w.fixed = vec![Fixed::default(); n];
+            }
+            w.params = Some(self.params);
         }
+        let bits = inflow.pitch.to_bits();
+        let keep = warm
+            .as_deref_mut()
+            .is_some_and(|w| w.pitch.replace(inflow.pitch).map(f64::to_bits) == Some(bits));
+        {}
         let pitch_trig = libm::sincos(inflow.pitch);
         let mut hints = Hints::default();
         for (i, s) in self.stations.iter().enumerate() {
@@ -1511,11 +1714,28 @@ impl Rotor {
                     inv_lambda: 0.0,
                 }
             };
-            let previous = warm.as_deref().and_then(|w| w.hints[i]);
-            let (e, next) = s.solve(&self.params, &op, inflow, &hints, previous);
-            if let Some(w) = warm.as_deref_mut() {
-                w.hints[i] = next;
-            }
+            let (e, next) = match warm.as_deref_mut() {
+                Some(w) if keep => {
+                    let f = &mut w.fixed[i];
+                    if f.pitch != bits {
+                        *f = Fixed {
+                            pitch: bits,
+                            ..Fixed::default()
+                        };
+                    }
+                    let (e, next) =
+                        s.solve::<true>(&self.params, &op, inflow, &hints, w.hints[i], Some(f));
+                    w.hints[i] = next;
+                    (e, next)
+                }
+                Some(w) => {
+                    let (e, next) =
+                        s.solve::<false>(&self.params, &op, inflow, &hints, w.hints[i], None);
+                    w.hints[i] = next;
+                    (e, next)
+                }
+                None => s.solve::<false>(&self.params, &op, inflow, &hints, None, None),
+            };
             hints.push(next);
             each(&e);
         }

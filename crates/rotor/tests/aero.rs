@@ -569,16 +569,23 @@ fn warm_start_finds_the_root_of_nings_bracket_to_the_tolerance_in_fewer_evaluati
         bem_tolerance: 1e-13,
         ..p
     };
-    for (v, omega, pitch_deg) in [
-        (8.0, 1.36, 0.0),
-        (11.5, 1.95, 0.0),
-        (18.0, 1.95, 15.0),
-        (4.0, 2.3, 15.0),
+    // Pitch moving (above rated) and held (below rated at fine pitch: the bracket ends and the
+    // start are then kept from the previous evaluation at the same pitch, 3 evaluations fewer).
+    for (v, omega, pitch_deg, held, most) in [
+        (8.0, 1.36, 0.0, false, 5.6),
+        (11.5, 1.95, 0.0, false, 5.6),
+        (18.0, 1.95, 15.0, false, 5.6),
+        (4.0, 2.3, 15.0, false, 5.6),
+        (8.0, 1.36, 0.0, true, 2.6),
+        (4.0, 2.3, 15.0, true, 2.6),
     ] {
         let mut warm = rotor::aero::WarmStart::new();
         let (mut warm_evals, mut cold_evals) = (0, 0);
         for k in 0..200 {
-            let inflow = trajectory(v, omega, f64::to_radians(pitch_deg), k);
+            let mut inflow = trajectory(v, omega, f64::to_radians(pitch_deg), k);
+            if held {
+                inflow.pitch = f64::to_radians(pitch_deg);
+            }
             let elements = rotor.elements_warm(&inflow, &mut warm).unwrap();
             for (i, e) in elements.iter().enumerate() {
                 assert!(e.converged);
@@ -596,11 +603,12 @@ fn warm_start_finds_the_root_of_nings_bracket_to_the_tolerance_in_fewer_evaluati
                 cold_evals += rotor.loads(&inflow).unwrap().iterations_total;
             }
         }
-        // The warm pair closes the bracket in most elements: 5 evaluations (2 bracket ends).
+        // The warm pair closes the bracket in most elements: 5 evaluations (2 bracket ends), 2
+        // at a held pitch.
         let per_element = f64::from(warm_evals) / f64::from(199 * p.n_elements);
         assert!(
-            per_element < 5.6,
-            "{v}: {per_element} evaluations per element"
+            per_element < most,
+            "{v}, held {held}: {per_element} evaluations per element"
         );
         assert!(warm_evals < cold_evals, "{v}: {warm_evals} vs {cold_evals}");
     }
@@ -629,11 +637,22 @@ fn any_warm_start_gives_the_cold_root() {
     ] {
         let cold = rotor.elements(&inflow).unwrap();
         for values in &junk {
-            let mut warm = rotor::aero::WarmStart::from_values(values);
-            let warm_elements = rotor.elements_warm(&inflow, &mut warm).unwrap();
-            for (a, b) in warm_elements.iter().zip(&cold) {
-                assert!(a.converged);
-                assert!((a.phi - b.phi).abs() < 2.0 * p.bem_tolerance, "{values:?}");
+            // With junk residual values at the warm start's roots too (a corrupted FMU state at
+            // the same pitch): they are checked against a fresh evaluation before any use.
+            let roots: Vec<Vec<Option<[f64; 7]>>> = vec![
+                vec![],
+                vec![Some([0.5; 7]); values.len()],
+                vec![Some([f64::NAN; 7]); values.len()],
+                vec![Some([1.0, 0.0, -1e9, 1e9, 0.0, 3.0, -1.0]); values.len()],
+            ];
+            for r in &roots {
+                let mut warm =
+                    rotor::aero::WarmStart::from_values(values).with_roots(Some(inflow.pitch), r);
+                let warm_elements = rotor.elements_warm(&inflow, &mut warm).unwrap();
+                for (a, b) in warm_elements.iter().zip(&cold) {
+                    assert!(a.converged);
+                    assert!((a.phi - b.phi).abs() < 2.0 * p.bem_tolerance, "{values:?}");
+                }
             }
         }
     }

@@ -217,6 +217,14 @@ fn inputs_are_solved_once_on_the_first_read_and_equal_an_eager_evaluation() {
 
 #[test]
 fn fmu_state_replays_bit_for_bit() {
+    // The pitch moving at every step, and held (the warm start then keeps its evaluations at
+    // that pitch, which the state carries).
+    for pitch_rate in [0.01, 0.0] {
+        replay_bit_for_bit(pitch_rate);
+    }
+}
+
+fn replay_bit_for_bit(pitch_rate: f64) {
     let mut inst = instance();
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
@@ -229,7 +237,7 @@ fn fmu_state_replays_bit_for_bit() {
             let x = k as f64;
             inst.set_real(
                 &[vr(Var::V), vr(Var::Omega), vr(Var::Pitch)],
-                &[8.0 + 0.3 * x, 1.2 + 0.05 * x, 0.01 * x],
+                &[8.0 + 0.3 * x, 1.2 + 0.05 * x, 0.02 + pitch_rate * x],
             )
             .unwrap();
             inst.do_step(0.1 * x, 0.1).unwrap();

@@ -45,8 +45,9 @@ pub static INFO: ModelInfo = ModelInfo {
 };
 
 /// Version of the serialized state layout of [`RotorFmu`] (2: `tip_loss`, `hub_loss`; 3:
-/// `warm_start` and the warm start's inflow angles).
-pub const STATE_VERSION: u32 = 3;
+/// `warm_start` and the warm start's inflow angles; 4: the warm start's residual evaluations at
+/// the previous roots and their pitch).
+pub const STATE_VERSION: u32 = 4;
 
 /// The Rotor FMU instance: parameters, present inputs, and the loads they give (computed on
 /// first read).
@@ -357,6 +358,18 @@ impl Model for RotorFmu {
                 w.f64(slope);
             }
         }
+        // The residual at each previous root at the last pitch (the next solve at the same
+        // pitch starts from it).
+        let (pitch, roots) = self.warm.borrow().roots();
+        w.bool(pitch.is_some());
+        w.f64(pitch.unwrap_or(0.0));
+        w.u32(u32::try_from(roots.len()).unwrap_or(u32::MAX));
+        for r in roots {
+            w.bool(r.is_some());
+            for x in r.unwrap_or_default() {
+                w.f64(x);
+            }
+        }
         // The loads solved at the present inputs, if any (with the warm start they depend on
         // which solve came before, so a restored state carries them rather than solving again).
         match self.loads.get() {
@@ -431,6 +444,23 @@ fn decode(bytes: &[u8]) -> Result<RotorFmu, String> {
             None
         });
     }
+    let has_pitch = r.bool("warm start pitch given")?;
+    let pitch = Some(r.f64("warm start pitch")?).filter(|_| has_pitch);
+    let m_roots = r.u32("warm start roots length")?;
+    if m_roots != 0 && m_roots != n {
+        return Err(format!(
+            "warm start roots length {m_roots} is neither 0 nor the warm start length {n}"
+        ));
+    }
+    let mut roots = Vec::new();
+    for _ in 0..m_roots {
+        let given = r.bool("warm start root entry")?;
+        let mut v = [0.0; 7];
+        for x in &mut v {
+            *x = r.f64("warm start root value")?;
+        }
+        roots.push(given.then_some(v));
+    }
     let cached = if r.bool("loads cached")? {
         Some(RotorLoads {
             torque: r.f64("Q1")?,
@@ -451,7 +481,7 @@ fn decode(bytes: &[u8]) -> Result<RotorFmu, String> {
     }
     let mut m = RotorFmu::with(p, inflow);
     m.warm_start = warm_start;
-    m.warm = RefCell::new(WarmStart::from_values(&warm));
+    m.warm = RefCell::new(WarmStart::from_values(&warm).with_roots(pitch, &roots));
     if let Some(l) = cached {
         // Solved from a warm start before the state was saved: kept as solved, as a fresh
         // solve would start from the warm start it left and differ in the last bits.
