@@ -47,7 +47,8 @@
 //! and a Newton step on the previous element's residual slope: this only saves evaluations
 //! (about 6.5 per element instead of 10), the root is one of the bracket Ning's rule chose.
 //! [`Rotor::loads_warm`] starts each element from its solution at the previous evaluation
-//! instead (a co-simulation step: about 5.3). Every bracket endpoint evaluation and every Brent step
+//! instead (a co-simulation step: about 5.2; 2.2 while the pitch is held, when the bracket ends
+//! and the start follow from the previous evaluation's at the same pitch). Every bracket endpoint evaluation and every Brent step
 //! counts as one residual evaluation, capped at `bem_max_iterations` per element. When no
 //! bracket holds a sign change (no BEM solution exists) or the cap is hit, the element reports
 //! `converged = false` and uses the inflow without induction (no bracket) or the best estimate
@@ -1628,9 +1629,14 @@ impl Rotor {
     /// the previous φ, then a pair `±0.45 bem_tolerance` about the Newton estimate from it with
     /// the previous residual slope; when the operating point moved little the pair brackets the
     /// root within the tolerance and the element costs 5 residual evaluations (2 of them the
-    /// bracket ends, which are cheap), otherwise Brent's method goes on from the narrowed bracket.
-    /// A Newton step longer than 0.01 rad (the operating point jumped) is not taken: that
-    /// element is solved cold, one evaluation dearer.
+    /// bracket ends, which are cheap); a pair that misses gives a secant estimate from the points
+    /// at hand for the next pair (up to 3 pairs), then Brent's method goes on from the narrowed
+    /// bracket. A Newton step longer than 0.01 rad (the operating point jumped) is not taken:
+    /// that element is solved cold, one evaluation dearer. While the pitch is held (from the
+    /// second evaluation at the same pitch on), the bracket ends and the previous root are not
+    /// evaluated again: at a fixed φ and pitch the residual is `a − b v / (ω r)` with `a`, `b`
+    /// kept from the previous evaluation, which gives the same value bit for bit, so the element
+    /// costs 2 evaluations.
     /// What it does not change: the bracket ends are evaluated and Ning's rule picks the
     /// bracket exactly as in a cold evaluation, and every point only replaces the end of its
     /// sign, so the result is within `bem_tolerance` of a root in the bracket Ning's rule picks
