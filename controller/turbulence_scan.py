@@ -43,41 +43,6 @@ OMEGA_GEN_RATED = 1800 * math.pi / 30  # rad/s
 P_RATED = 1.5e6  # W
 
 
-ROTOR_RADIUS = 38.5  # m, Rotor.fmu's default tip radius
-CACHE = REPO / "target" / "wind-cache"
-
-
-def rotor_average_wind(mean: float, cls: str, seed: int, n: int, duration: float = 600.0):
-    """The rotor-effective wind: the longitudinal IEC 61400-1 field of pyconturb (Kaimal
-    spectrum, IEC coherence) at the points of an n × n grid over the rotor disc that lie on
-    it, averaged over them at every instant; a ``wind.Series`` with the mean ``mean``.
-    Cached in ``target/wind-cache`` (pyconturb needs about a minute for 29 points, 600 s)."""
-    import wind as wind_mod
-
-    CACHE.mkdir(parents=True, exist_ok=True)
-    path = CACHE / f"disc-{mean:g}-{cls}-{seed}-{n}-{duration:g}.npy"
-    dt = wind_mod.Turbulent.DT
-    if path.is_file():
-        v = np.load(path)
-    else:
-        from pyconturb import gen_spat_grid, gen_turb
-
-        nt = int(round(duration / dt))
-        g = np.linspace(-ROTOR_RADIUS, ROTOR_RADIUS, n)
-        yy, zz = np.meshgrid(g, g)
-        on = np.hypot(yy, zz) <= ROTOR_RADIUS * (1 + 1e-9)
-        hub = wind_mod.Turbulent.HUB_HEIGHT
-        spat = gen_spat_grid(yy[on], hub + zz[on], comps=[0])
-        turb = gen_turb(spat, T=nt * dt, nt=nt, u_ref=float(mean), z_ref=hub, turb_class=cls,
-                        seed=int(seed))
-        u = turb[[c for c in turb.columns if c.startswith("u_")]].to_numpy(dtype=float)
-        v = u.mean(axis=1)
-        v = np.maximum(v - v.mean() + mean, 0.0)  # the hub mean, without the shear's offset
-        np.save(path, v)
-    w = wind_mod.Series(np.arange(v.size) * dt, v, source=f"disc average of {n}x{n} grid")
-    return w
-
-
 def run_one(infile: str, mean: float, cls: str, seed: int, stop: float, warm_up: float,
             disc: int = 0) -> dict:
     """One closed-loop run in libcosim with the DISCON file ``infile``; its statistics."""
@@ -89,7 +54,7 @@ def run_one(infile: str, mean: float, cls: str, seed: int, stop: float, warm_up:
 
     cc = cosim_common.for_system("closed")
     if disc:
-        w = rotor_average_wind(mean, cls, seed, disc)
+        w = wind_mod.RotorEffective(mean, cls, seed=seed, grid=disc)
     else:
         w = wind_mod.Turbulent(mean, cls, seed=seed)
     op = np.genfromtxt(HERE / "rosco_operating_points.csv", delimiter=",", names=True,
@@ -138,11 +103,14 @@ def main(argv=None) -> int:
     ap.add_argument("--stop-time", type=float, default=600.0, help="run length in s")
     ap.add_argument("--warm-up", type=float, default=30.0, help="s left out of the statistics")
     ap.add_argument("--disc", type=int, default=0, metavar="N",
-                    help="the rotor-effective wind: average over the points of an N x N grid "
-                         "on the rotor disc (7: 29 points); default the point wind at the hub")
+                    help="the rotor-effective wind (examples/wind.py's rotor kind): average "
+                         "over the points of an N x N grid on the rotor disc (N >= 3; 7: 29 "
+                         "points); default 0, the point wind at the hub")
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (processes)")
     ap.add_argument("--json", type=pathlib.Path, help="append the results here, one line a run")
     args = ap.parse_args(argv)
+    if args.disc and args.disc < 3:
+        ap.error(f"--disc {args.disc}: the grid needs N >= 3 (0 for the point wind)")
 
     overrides = parse_set(args.set)
     tmp = tempfile.TemporaryDirectory()
@@ -159,7 +127,7 @@ def main(argv=None) -> int:
             tune.tune(infile, REPO / "modelDescription" / "modelDescription.xml", overrides)
     cases = [(float(v), int(s)) for v in args.winds.split(",") for s in args.seeds.split(",")]
     label = json.dumps(overrides) if overrides else ("committed" if args.committed else "tune.yaml")
-    where = f"disc average {args.disc}x{args.disc}" if args.disc else "point wind"
+    where = f"rotor-effective, {args.disc}x{args.disc} grid" if args.disc else "point wind"
     print(f"variant {label}: class {args.cls} ({where}), {args.stop_time:g} s, statistics after "
           f"{args.warm_up:g} s", flush=True)
     print("| mean [m/s] | seed | ω_gen / rated | mean P_el / 1.5 MW | pitch [°] | pitch σ [°] |")

@@ -386,9 +386,7 @@ def example_main(master: str, argv=None) -> int:
         f"{'libcosim (OspSystemStructure.xml)' if master == 'libcosim' else 'fmpy (Drivetrain.ssp)'} "
         "and plot speeds, torques, pitch, power, delta and M."
     )
-    p.add_argument("--wind", default="constant:8",
-                   help="constant:V | gust:V0:V1:T0[:DURATION] | csv:PATH (columns time, v) | "
-                        "turbulent:MEAN:CLASS[:SEED[:DURATION]] (IEC 61400-1 Kaimal, CLASS A, B or C)")
+    p.add_argument("--wind", default="constant:8", help=wind_mod.SPEC_HELP)
     p.add_argument("--system", choices=sorted(SYSTEMS), default="closed",
                    help="closed: under the ROSCO controller (default); open: no controller, "
                         "generator torque law, fixed pitch")

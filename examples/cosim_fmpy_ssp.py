@@ -7,7 +7,8 @@ and controller.v_wind.
     cargo run --release -p fmu-build          # writes the FMUs and the system files
     .venv/bin/python examples/cosim_fmpy_ssp.py --wind gust:8:12:5 --stop-time 20 -o target/gust.png
 
-Options: --wind constant:V | gust:V0:V1:T0[:DURATION] | csv:PATH | turbulent:MEAN:CLASS[:SEED],
+Options: --wind constant:V | gust:V0:V1:T0[:DURATION] | csv:PATH |
+turbulent:MEAN:CLASS[:SEED[:DURATION]] | rotor:MEAN:CLASS[:SEED[:DURATION[:GRID]]],
 --system closed|open, --stop-time, --output, --set COMPONENT.VAR=VALUE. See docs/cosimulation.md.
 """
 

@@ -24,17 +24,15 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "examples"))
 
-sys.path.insert(0, str(REPO / "controller"))
-
 import cosim_common  # noqa: E402
-import turbulence_scan  # noqa: E402
 import wind as wind_mod  # noqa: E402
+from drivetrain.wind import ROTOR_RADIUS  # noqa: E402
 
 cc = cosim_common.for_system("closed")
 
 OMEGA_GEN_RATED = 1800 * math.pi / 30  # rad/s
 P_RATED = 1.5e6  # W
-R = 38.5  # m, Rotor.fmu's default tip radius
+R = ROTOR_RADIUS  # m, Rotor.fmu's default tip radius
 RHO = 1.225  # kg/m3
 CP_FILE = REPO / "controller" / "Cp_Ct_Cq.txt"
 OP_FILE = REPO / "controller" / "rosco_operating_points.csv"
@@ -113,7 +111,7 @@ DISC_GRID = 5
 
 
 def rotor_effective(mean: float, seed: int):
-    return turbulence_scan.rotor_average_wind(mean, "A", seed, DISC_GRID, duration=TURB_STOP)
+    return wind_mod.RotorEffective(mean, "A", seed, duration=TURB_STOP, grid=DISC_GRID)
 
 
 TURBULENT_CASES = {
