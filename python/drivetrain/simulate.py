@@ -236,10 +236,7 @@ def run_case(case, bundle: Bundle, keep_series: bool | None = None) -> tuple[dic
         h = _step_size(osp_file)
         n_total = int(round((s["transient"] + s["length"]) / h))
         n_skip = int(round(s["transient"] / h))
-        w = s["wind"]
-        t_wind, u_wind = wind.hub_wind(
-            case.wind_speed, w["turbulence_class"], case.seed, n_total * h, w["dt"], w["hub_height"]
-        )
+        t_wind, u_wind = case_wind(case, n_total * h)
         # The Gaussian turbulence model allows a negative longitudinal speed when sigma_1 is
         # a large part of the mean (class A at 4 m/s: TI 34 %); Rotor.fmu's input v has the
         # minimum 0, so the wind is clipped there and the clipped time is reported.
@@ -287,6 +284,20 @@ def run_case(case, bundle: Bundle, keep_series: bool | None = None) -> tuple[dic
     return row, series
 
 
+def case_wind(case, duration: float) -> tuple[np.ndarray, np.ndarray]:
+    """The case's wind series (times s, speed m/s, not clipped) over ``duration`` s: the hub
+    point, or with ``wind.model = "rotor"`` the average over the disc of the system's rotor."""
+    s = case.settings
+    w = s["wind"]
+    args = (case.wind_speed, w["turbulence_class"], case.seed, duration, w["dt"], w["hub_height"])
+    model = w.get("model", "hub")
+    if model == "hub":
+        return wind.hub_wind(*args)
+    if model == "rotor":
+        return wind.rotor_wind(*args, s["system"]["rotor_radius"], w["rotor_grid"])
+    raise CaseError(f'wind.model: must be one of hub, rotor, got "{model}"')
+
+
 def _step_size(osp_file: pathlib.Path) -> float:
     import xml.etree.ElementTree as ET
 
@@ -311,6 +322,12 @@ def case_inputs(case) -> dict:
         "seed_index": case.seed_index,
         "seed": case.seed,
         "turbulence_class": s["wind"]["turbulence_class"],
+        "wind_model": s["wind"].get("model", "hub"),
+        "wind_points": (
+            len(wind.disc_points(s["system"]["rotor_radius"], s["wind"]["rotor_grid"])[0])
+            if s["wind"].get("model", "hub") == "rotor"
+            else 1
+        ),
         "variant": case.variant,
         "system": s["system"]["name"],
         "master": s["master"],

@@ -24,6 +24,7 @@ else:  # pragma: no cover
 
 from . import fatigue
 from .systems import SYSTEMS, SystemSpec
+from .wind import DEFAULT_GRID
 
 
 class StudyError(ValueError):
@@ -50,6 +51,21 @@ class WindSettings:
     """Hub height (m), the Kaimal length scale's reference height."""
     dt: float
     """Time step of the generated wind (s); linearly interpolated to the system step."""
+    model: str = "hub"
+    """``hub``: the field at the hub point (:func:`drivetrain.wind.hub_wind`); ``rotor``: the
+    rotor-effective wind, its average over the rotor disc (:func:`drivetrain.wind.rotor_wind`,
+    the disc of the system's ``rotor_radius``)."""
+    rotor_grid: int = DEFAULT_GRID
+    """Grid of the rotor-effective wind: the points of a ``rotor_grid`` × ``rotor_grid`` grid
+    that lie on the disc (7: 29 points)."""
+
+    def hashed(self) -> dict:
+        """The settings a case id is a hash of: with the hub model, without the two rotor-wind
+        fields, so that the ids of tables written before those fields existed stay the same."""
+        d = dataclasses.asdict(self)
+        if self.model == "hub":
+            del d["model"], d["rotor_grid"]
+        return d
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,7 +137,7 @@ class Study:
     def cases(self) -> list[Case]:
         """Every case: wind bins × seeds × variants, in that nesting order."""
         settings = {
-            "wind": dataclasses.asdict(self.wind),
+            "wind": self.wind.hashed(),
             "length": self.length,
             "transient": self.transient,
             "system": dataclasses.asdict(self.system),
@@ -302,7 +318,11 @@ def parse_study(text: str, fmu_dir=None, origin: str = "<study>") -> Study:
         base_seed=w.integer("base_seed", 0, minimum=0),
         hub_height=w.number("hub_height", 84.0, positive=True),
         dt=w.number("dt", 0.1, positive=True),
+        model=w.string("model", "hub", choices=["hub", "rotor"]),
+        rotor_grid=w.integer("rotor_grid", DEFAULT_GRID, minimum=3),
     )
+    if wind.model == "hub" and "rotor_grid" in w.data:
+        raise StudyError('wind.rotor_grid: only used with wind.model = "rotor"')
     w.done()
 
     t = top.sub("time")
@@ -331,6 +351,12 @@ def parse_study(text: str, fmu_dir=None, origin: str = "<study>") -> Study:
             value = float(value)
         overrides[f.name] = value
     system = dataclasses.replace(base, **overrides)
+    if wind.model == "rotor" and not wind.hub_height > system.rotor_radius:
+        raise StudyError(
+            f"wind.hub_height: {wind.hub_height} m must exceed system.rotor_radius "
+            f"({system.rotor_radius} m) for the rotor-effective wind (the disc's lowest point "
+            "above the ground)"
+        )
     master = s.string("master", "libcosim", choices=["libcosim", "fmpy"])
     s.done()
 

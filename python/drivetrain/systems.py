@@ -24,6 +24,8 @@ import threading
 import xml.etree.ElementTree as ET
 import zipfile
 
+from .wind import ROTOR_RADIUS
+
 OSP_NS = {"osp": "http://opensimulationplatform.com/MSMI/OSPSystemStructure"}
 
 
@@ -84,7 +86,7 @@ SYSTEMS = {
         # The below-rated operating point of Rotor.fmu with the Generator's k_opt law:
         # 1.35670 rad/s at 8 m/s, R = 38.5 m (docs/cosimulation.md), tsr = 6.529.
         start_tip_speed_ratio=6.529,
-        rotor_radius=38.5,
+        rotor_radius=ROTOR_RADIUS,
     ),
     "turbine": SystemSpec(
         name="turbine",
@@ -95,7 +97,7 @@ SYSTEMS = {
         parameter_component="gearbox",
         start_speed_parameter="gearbox.omega_rotor_start",
         start_tip_speed_ratio=6.529,
-        rotor_radius=38.5,
+        rotor_radius=ROTOR_RADIUS,
         # every case starts on ROSCO's own steady schedule at its mean wind speed
         start_pitch_parameter="controller.pitch",
         start_schedule=_rosco_schedule(),

@@ -49,6 +49,11 @@ BAD = [
     ('speed_factor = "gearbox.i_p"', "speed_factor = -2", "ldd.speed_factor"),
     ('speed = "gearbox.omega_rotor"', 'speed = "gearbox.omega_gen"', "ldd.speed"),
     ('name = "small"', "name = 3", "name"),
+    ("dt = 0.1", 'dt = 0.1\nmodel = "disc"', "wind.model"),
+    ("dt = 0.1", "dt = 0.1\nrotor_grid = 7", "wind.rotor_grid"),
+    ("dt = 0.1", 'dt = 0.1\nmodel = "rotor"\nrotor_grid = 2', "wind.rotor_grid"),
+    ("dt = 0.1", 'dt = 0.1\nmodel = "rotor"\nrotor_grid = 7.0', "wind.rotor_grid"),
+    ("dt = 0.1", 'dt = 0.1\nmodel = "rotor"\nhub_height = 30.0', "wind.hub_height"),
 ]
 
 
@@ -128,3 +133,17 @@ def test_system_fields_can_be_overridden_and_are_checked():
         parse_study(_edit(text, "rotor_radius = 40", "rotor_radius = -1"))
     with pytest.raises(StudyError, match=r"^system.osp:"):
         parse_study(_edit(text, "rotor_radius = 40", "osp = 3"))
+
+
+def test_the_wind_model_is_part_of_a_case_and_hub_is_the_default():
+    hub = [c.case_id for c in parse_study(small_study()).cases()]
+    explicit = _edit(small_study(), "dt = 0.1", 'dt = 0.1\nmodel = "hub"')
+    assert [c.case_id for c in parse_study(explicit).cases()] == hub
+    rotor = parse_study(_edit(small_study(), "dt = 0.1", 'dt = 0.1\nmodel = "rotor"'))
+    assert rotor.wind.model == "rotor" and rotor.wind.rotor_grid == 7
+    rotor_ids = [c.case_id for c in rotor.cases()]
+    assert not set(rotor_ids) & set(hub)
+    # the same seeds: the two models see the same turbulence draw per bin and index
+    assert [c.seed for c in rotor.cases()] == [c.seed for c in parse_study(small_study()).cases()]
+    grid5 = _edit(small_study(), "dt = 0.1", 'dt = 0.1\nmodel = "rotor"\nrotor_grid = 5')
+    assert not {c.case_id for c in parse_study(grid5).cases()} & set(rotor_ids)

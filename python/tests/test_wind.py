@@ -1,11 +1,12 @@
-"""The hub wind against the IEC 61400-1 normal turbulence model and Kaimal spectrum."""
+"""The hub wind against the IEC 61400-1 normal turbulence model and Kaimal spectrum; the
+rotor-effective wind of a case (its physics: tests/python/test_rotor_wind.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from drivetrain import wind
+from drivetrain import simulate, wind
 
 
 def test_same_seed_same_wind_other_seed_other_wind():
@@ -56,3 +57,32 @@ def test_sample_wraps_the_periodic_series():
     assert wind.sample(t, u, [0.25])[0] == pytest.approx(0.5)
     assert wind.sample(t, u, [4.75])[0] == pytest.approx(4.5)  # between u[9] = 9 and u[0] = 0
     assert wind.sample(t, u, [5.0])[0] == pytest.approx(0.0)
+
+
+def test_a_rotor_case_averages_over_the_systems_disc(tmp_path, fmu_dir):
+    import pyarrow.parquet as pq
+    from conftest import small_study
+
+    from drivetrain.engine import run_study
+    from drivetrain.study import parse_study
+
+    text = (
+        small_study(name="rotor", k_s="1.1e9")
+        .replace("dt = 0.1", 'dt = 0.1\nmodel = "rotor"\nrotor_grid = 5')
+        .replace("speeds = [6.0, 8.0]", "speeds = [8.0]")
+        .replace("seeds = 2", "seeds = 1")
+        .replace('name = "drivetrain"', 'name = "drivetrain"\nrotor_radius = 30.0')
+    )
+    study = parse_study(text)
+    (case,) = study.cases()
+    t, u = simulate.case_wind(case, 40.0)
+    # the disc of the table's rotor radius (30 m), 13 points, at the table's hub height
+    expected = wind.rotor_wind(8.0, "B", case.seed, 40.0, 0.1, 84.0, 30.0, 5)[1]
+    assert u.tobytes() == expected.tobytes()
+    assert u.mean() == pytest.approx(8.0, abs=1e-9)
+    assert 0 < u.std() < wind.iec_sigma(8.0, "B")
+    summary = run_study(study, tmp_path, fmu_dir=fmu_dir, engine="serial", progress=False)
+    assert (summary.ran, summary.failed) == (1, 0)
+    row = pq.read_table(tmp_path / "results.parquet").to_pandas().iloc[0]
+    assert row["status"] == "ok", row["error"]
+    assert (row["wind_model"], row["wind_points"]) == ("rotor", 13)
