@@ -104,9 +104,10 @@ TURB_STOP = 240.0  # s
 WARM_UP = 30.0  # s
 
 
-# The rotor-effective wind of class A: pyconturb's IEC field averaged over the 13 points of a
-# 5 x 5 grid on the rotor disc (a coarser average than the 29 points of docs/controller.md, so
-# a little more turbulent: sigma 2.42 against 2.18 m/s at 20 m/s, seed 3, 600 s).
+# The rotor-effective wind of class A (examples/wind.py's rotor kind): pyconturb's IEC field
+# averaged over the 13 points of a 5 x 5 grid on the rotor disc (docs/controller.md uses 7 x 7,
+# 29 points; both keep sigma about 0.74 sigma_1, the coarser grid keeps 1/13 instead of 1/29 of
+# the point's power above 0.5 Hz).
 DISC_GRID = 5
 
 
