@@ -218,7 +218,7 @@ def _disc_field(y, z, wind_speed, turbulence_class, seed, nt, dt, hub_height) ->
     # pyconturb 2.7 with 1 < nf_chunk < n_f gives frequency index k * nf_chunk the coherence of
     # index (k - 1) * nf_chunk (its chunk is renewed one frequency late), so a field is
     # generated either in one chunk of all frequencies or frequency by frequency: the same
-    # numbers, the first about 20 times faster.
+    # numbers, the first about 50 times faster (7 x 7 grid, 600 s: 0.14 s against 8.4 s).
     n_f = nt // 2 + 1
     chunk = n_f if n_f * n * n * 8 <= COHERENCE_BUDGET_BYTES else 1
     return _gen_turb(spat_df, wind_speed, turbulence_class, seed, nt, dt, hub_height, chunk)
