@@ -231,8 +231,7 @@ class RotorEffective(Periodic):
         self.radius = dw.ROTOR_RADIUS
         self.sigma_hub = self.I_REF[cls] * (0.75 * self.mean + 5.6)
         self.describe = (f"rotor-effective {self.mean:g} m/s, IEC class {cls} (sigma "
-                         f"{self.v.std():.2f} m/s, hub point {self.sigma_hub:.2f}), seed "
-                         f"{self.seed}, {self.points}-point disc average")
+                         f"{self.v.std():.2f} m/s, {self.points} points), seed {self.seed}")
 
 
 def _number(text: str, field: str) -> float:
