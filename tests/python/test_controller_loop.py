@@ -24,17 +24,15 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "examples"))
 
-sys.path.insert(0, str(REPO / "controller"))
-
 import cosim_common  # noqa: E402
-import turbulence_scan  # noqa: E402
 import wind as wind_mod  # noqa: E402
+from drivetrain.wind import ROTOR_RADIUS  # noqa: E402
 
 cc = cosim_common.for_system("closed")
 
 OMEGA_GEN_RATED = 1800 * math.pi / 30  # rad/s
 P_RATED = 1.5e6  # W
-R = 38.5  # m, Rotor.fmu's default tip radius
+R = ROTOR_RADIUS  # m, Rotor.fmu's default tip radius
 RHO = 1.225  # kg/m3
 CP_FILE = REPO / "controller" / "Cp_Ct_Cq.txt"
 OP_FILE = REPO / "controller" / "rosco_operating_points.csv"
@@ -106,14 +104,15 @@ TURB_STOP = 240.0  # s
 WARM_UP = 30.0  # s
 
 
-# The rotor-effective wind of class A: pyconturb's IEC field averaged over the 13 points of a
-# 5 x 5 grid on the rotor disc (a coarser average than the 29 points of docs/controller.md, so
-# a little more turbulent: sigma 2.42 against 2.18 m/s at 20 m/s, seed 3, 600 s).
+# The rotor-effective wind of class A (examples/wind.py's rotor kind): pyconturb's IEC field
+# averaged over the 13 points of a 5 x 5 grid on the rotor disc (docs/controller.md uses 7 x 7,
+# 29 points; both keep sigma about 0.74 sigma_1, the coarser grid keeps 1/13 instead of 1/29 of
+# the point's power above 0.5 Hz).
 DISC_GRID = 5
 
 
 def rotor_effective(mean: float, seed: int):
-    return turbulence_scan.rotor_average_wind(mean, "A", seed, DISC_GRID, duration=TURB_STOP)
+    return wind_mod.RotorEffective(mean, "A", seed, duration=TURB_STOP, grid=DISC_GRID)
 
 
 TURBULENT_CASES = {
