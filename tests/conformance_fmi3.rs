@@ -190,9 +190,8 @@ type Row = (
 ///   fmi3ExitConfigurationMode is allowed only in (Re)Configuration Mode, never reached.
 /// - fmi3GetNumberOfContinuousStates / fmi3GetNumberOfEventIndicators belong to Model
 ///   Exchange; a CS instance answering them (16 and 0) is an extension.
-/// - fmi3SetString in Terminated (and in ME Continuous-Time Mode): accepted, but only as the empty call (the FMU has no String
-///   variables; any value reference is refused). The setters of the types without variables
-///   share the getters' states.
+/// - The setters of the types without variables share the getters' states; fmi3SetString has
+///   the states of the other setters (String variables exist in the layer).
 /// - fmi3EnterEventMode in CS needs `eventModeUsed = true` (the StepMode instance here has it
 ///   false: rejected).
 #[rustfmt::skip]
@@ -211,7 +210,7 @@ const CONTRACT: &[Row] = &[
     (F::SetFloat64,               &[Inst, Init, Event, Run],  &[],     &[Inst, Init, Event, Run],  &[],  OK),
     (F::SetInt32,                 &[Inst, Init, Event],       &[],     &[Inst, Init, Event, Run],  &[],  OK),
     (F::SetBoolean,               &[Inst, Init, Event],       &[],     &[Inst, Init, Event, Run],  &[],  OK),
-    (F::SetString,                &[Inst, Init, Event],       &[Run, Term], &[Inst, Init, Event, Run], &[Term], OK),
+    (F::SetString,                &[Inst, Init, Event],       &[],     &[Inst, Init, Event, Run],  &[],  OK),
     (F::GetNumberOfVariableDependencies, ALL,                 &[],     ALL,                        &[],  OK),
     (F::GetVariableDependencies,  ALL,                        &[],     ALL,                        &[],  OK),
     (F::GetFMUState,              ALL,                        &[],     ALL,                        &[],  OK),

@@ -34,6 +34,12 @@ impl Writer {
     pub fn bool(&mut self, v: bool) {
         self.0.push(u8::from(v));
     }
+    /// Append a string: its length in bytes (`u32`), then its UTF-8 bytes. Strings of the
+    /// layer are at most [`crate::table::STRING_MAX_BYTES`] long, so the length fits.
+    pub fn str(&mut self, v: &str) {
+        self.u32(u32::try_from(v.len()).unwrap_or(u32::MAX));
+        self.bytes(v.as_bytes());
+    }
 }
 
 /// Reads little-endian values from a byte slice; every failure names the field.
@@ -107,6 +113,23 @@ impl<'a> Reader<'a> {
             1 => Ok(true),
             b => Err(format!("{what} = {b} is not a Boolean (0 or 1)")),
         }
+    }
+    /// Read a string written by [`Writer::str`]: at most [`crate::table::STRING_MAX_BYTES`]
+    /// bytes of UTF-8 without NUL bytes.
+    pub fn str(&mut self, what: &str) -> Result<String, String> {
+        let n = self.u32(what)? as usize;
+        if n > crate::table::STRING_MAX_BYTES {
+            return Err(format!(
+                "{what}: length {n} is longer than {} bytes",
+                crate::table::STRING_MAX_BYTES
+            ));
+        }
+        let b = self.bytes(n, what)?;
+        let s = std::str::from_utf8(b).map_err(|_| format!("{what} is not valid UTF-8"))?;
+        if s.contains('\0') {
+            return Err(format!("{what} contains a NUL byte"));
+        }
+        Ok(s.to_string())
     }
     /// `Ok` when every byte was read.
     pub fn finish(&self) -> Result<(), String> {

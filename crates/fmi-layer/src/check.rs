@@ -4,7 +4,7 @@
 use std::collections::HashSet;
 
 use crate::instance::{causality_name, variability_name};
-use crate::table::{Causality, Initial, Kind, VarType, Variability, Variable};
+use crate::table::{Causality, Initial, Kind, VarType, Variability, Variable, STRING_MAX_BYTES};
 use crate::Model;
 
 /// The `initial` the standard assumes when the table gives none (`None`: the attribute is not
@@ -151,6 +151,7 @@ pub fn check_table<M: Model>() -> Result<(), Vec<String>> {
             Kind::Real { start, .. } => start.is_some(),
             Kind::Integer { start, .. } => start.is_some(),
             Kind::Boolean { start } => start.is_some(),
+            Kind::String { start } => start.is_some(),
         };
         let needs_start = v.causality == Causality::Input
             || matches!(effective_initial(v), Some(Initial::Exact | Initial::Approx));
@@ -211,6 +212,19 @@ pub fn check_table<M: Model>() -> Result<(), Vec<String>> {
                 }
             }
             Kind::Boolean { .. } => {}
+            Kind::String { start } => {
+                if let Some(s) = start {
+                    if s.contains('\0') {
+                        p(format!("{n}: start value contains a NUL byte"));
+                    }
+                    if s.len() > STRING_MAX_BYTES {
+                        p(format!(
+                            "{n}: start value of {} bytes is longer than {STRING_MAX_BYTES} bytes",
+                            s.len()
+                        ));
+                    }
+                }
+            }
         }
         if !v.depends_on.is_empty()
             && !matches!(

@@ -106,6 +106,13 @@ fn documentation<M: Model>(version: &str, token: &str) -> String {
                 String::new(),
                 String::new(),
             ),
+            Kind::String { start } => (
+                "String",
+                start.map(|s| format!("\"{s}\"")).unwrap_or_default(),
+                String::new(),
+                String::new(),
+                String::new(),
+            ),
         };
         h.push_str(&format!(
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",

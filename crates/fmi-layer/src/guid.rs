@@ -160,6 +160,10 @@ pub fn interface_hash<M: Model>() -> u128 {
                 h.tag(b'B');
                 h.opt_i64(start.map(i64::from));
             }
+            Kind::String { start } => {
+                h.tag(b'S');
+                h.opt_str(start);
+            }
         }
         h.u64(v.depends_on.len() as u64);
         for &d in v.depends_on {

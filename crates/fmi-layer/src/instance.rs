@@ -4,12 +4,18 @@
 //! The ABI fronts ([`crate::fmi2::abi`], [`crate::fmi3::abi`]) turn raw pointers into slices and
 //! strings and call the methods here; every method returns a `Result` whose error names the
 //! function, the variable and the reason. The error is logged once, at the boundary. Nothing
-//! here knows a C type: the fronts map [`Status`] and the state names to their version.
+//! here knows an FMI C type: the fronts map [`Status`] and the state names to their version.
+//! The one C-facing piece is String values: the instance owns the `CString`s that
+//! `fmi2GetString` / `fmi3GetString` hand out ([`Instance::get_string`]), and receives the
+//! bytes of the importer's C strings ([`Instance::set_string`]).
 //!
 //! # Behaviour
 //! - Every function has a mask of the states it may be called in ([`Func::mask`]); a call in any
 //!   other state is rejected with `fmi2Error` and changes nothing.
 //! - A rejected `fmi2Set*` call with several values changes none of them.
+//! - String values are UTF-8 without NUL bytes, at most
+//!   [`STRING_MAX_BYTES`](crate::table::STRING_MAX_BYTES) long; a NULL string, invalid UTF-8 or
+//!   a longer value is refused with a message naming the variable.
 //! - `fmi2DoStep` requires `currentCommunicationPoint` to equal the instance time within
 //!   [`time_tolerance`] (`1e-12 * max(1, |t|)`); after the step the instance time is
 //!   `currentCommunicationPoint + communicationStepSize`, so importers that compute the
@@ -26,7 +32,9 @@
 use crate::bytes::{Reader, Writer};
 use crate::guid::{fnv1a_64, guid};
 use crate::logging::{Category, CATEGORIES};
-use crate::table::{Causality, Kind, VarType, Variability, Variable};
+use std::ffi::{c_char, CString};
+
+use crate::table::{Causality, Kind, VarType, Variability, Variable, STRING_MAX_BYTES};
 use crate::{Model, ModelError, Severity};
 
 /// An FMI status as returned by the functions of the standard.
@@ -854,6 +862,9 @@ pub struct Instance<M: Model> {
     get_verdict: std::cell::RefCell<Option<Verdict>>,
     /// The last list `set_real` accepted.
     set_verdict: Option<Verdict>,
+    /// The C string handed out for each String variable by its table row (see
+    /// [`Instance::get_string`]); empty until the first get.
+    strings: Vec<Option<CString>>,
 }
 
 impl<M: Model> Instance<M> {
@@ -882,6 +893,7 @@ impl<M: Model> Instance<M> {
             snapshots: Vec::new(),
             get_verdict: std::cell::RefCell::new(None),
             set_verdict: None,
+            strings: Vec::new(),
         }
     }
 
@@ -1305,20 +1317,94 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    /// `fmi2GetString` / `fmi2SetString`: the table has no String variables, so any value
-    /// reference is unknown.
-    pub fn check_string_vrs(&self, vrs: &[u32]) -> FmiResult {
-        match vrs.first() {
-            None => Ok(()),
-            Some(&vr) => match self.lookup(vr) {
-                Ok(v) => Err(FmiError::error(format!(
-                    "variable {} (value reference {vr}) is of type {:?}, not String",
+    /// `fmi2GetString` / `fmi3GetString`: `out[i]` points to the value of `vrs[i]`, a
+    /// NUL-terminated UTF-8 string the instance owns; nothing is written unless every value
+    /// reference is a readable String.
+    ///
+    /// # Lifetime of the returned strings
+    /// FMI 2.0 (section 2.1.7) and FMI 3.0 (section 2.2.6.2) let the FMU free or overwrite the
+    /// returned strings at the next call on the instance, so importers copy them at once. The
+    /// instance keeps one C string per String variable and replaces it only when a later get
+    /// of that same variable finds its value changed: a pointer stays valid across any number
+    /// of other calls until then, or until `fmi2FreeInstance` / `fmi3FreeInstance`.
+    pub fn get_string(&mut self, vrs: &[u32], out: &mut [*const c_char]) -> FmiResult {
+        Self::check_pairs(vrs, out)?;
+        let mut values = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let v = self.lookup_typed(vr, VarType::String)?;
+            self.check_readable(v)?;
+            let s = self.model.get_string(vr).map_err(|e| with_name(v, e))?;
+            if s.len() > STRING_MAX_BYTES {
+                return Err(FmiError::error(format!(
+                    "{}: the model's value of {} bytes is longer than {STRING_MAX_BYTES} bytes",
                     v.name,
-                    v.kind.var_type()
-                ))),
-                Err(e) => Err(e),
-            },
+                    s.len()
+                )));
+            }
+            let row = self.index.row(vr).unwrap_or(0);
+            let c = CString::new(s).map_err(|_| {
+                FmiError::error(format!(
+                    "{}: the model's value contains a NUL byte and is not a C string",
+                    v.name
+                ))
+            })?;
+            values.push((row, c));
         }
+        if self.strings.len() < M::variables().len() {
+            self.strings.resize(M::variables().len(), None);
+        }
+        for (o, (row, c)) in out.iter_mut().zip(values) {
+            let slot = &mut self.strings[row];
+            if slot.as_ref() != Some(&c) {
+                *slot = Some(c);
+            }
+            *o = slot.as_ref().map_or(std::ptr::null(), |c| c.as_ptr());
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetString` / `fmi3SetString`: `values[i]` is the C string the importer passed for
+    /// `vrs[i]` (`None` for NULL), without its NUL. Every value reference must be a settable
+    /// String and every value non-NULL, valid UTF-8 and at most [`STRING_MAX_BYTES`] long;
+    /// when one is refused none is applied. The model copies what it keeps: the importer's
+    /// memory is not used after the call.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[Option<&[u8]>]) -> FmiResult {
+        Self::check_pairs(vrs, values)?;
+        let mut texts: Vec<&str> = Vec::with_capacity(vrs.len());
+        for (i, (&vr, &x)) in vrs.iter().zip(values).enumerate() {
+            let v = self.lookup_typed(vr, VarType::String)?;
+            self.check_settable(v)?;
+            let bytes = x.ok_or_else(|| {
+                FmiError::error(format!("{}: value[{i}] is a NULL string", v.name))
+            })?;
+            if bytes.len() > STRING_MAX_BYTES {
+                return Err(FmiError::error(format!(
+                    "{}: value of {} bytes is longer than {STRING_MAX_BYTES} bytes",
+                    v.name,
+                    bytes.len()
+                )));
+            }
+            let text = std::str::from_utf8(bytes).map_err(|e| {
+                FmiError::error(format!(
+                    "{}: value is not valid UTF-8 (invalid byte at offset {})",
+                    v.name,
+                    e.valid_up_to()
+                ))
+            })?;
+            texts.push(text);
+        }
+        self.apply_all(vrs, &texts, |m, vr, x| {
+            m.set_string(vr, x).map_err(|mut e| {
+                let name = M::variables()
+                    .iter()
+                    .find(|v| v.value_reference == vr)
+                    .map_or("?", |v| v.name);
+                if !e.message.contains(name) {
+                    e.message = format!("{name}: {}", e.message);
+                }
+                e
+            })
+        })
     }
 
     /// `fmi2SetReal`: every value is checked (settable, finite, within min/max) before any is

@@ -174,6 +174,22 @@ pub trait Model: Clone + Send + 'static {
         )))
     }
 
+    /// Value of a String variable. The layer hands it to the importer as a C string, so it
+    /// must hold no NUL byte and be at most [`crate::table::STRING_MAX_BYTES`] long.
+    fn get_string(&self, vr: u32) -> ModelResult<String> {
+        Err(ModelError::error(format!(
+            "no String variable with value reference {vr}"
+        )))
+    }
+    /// Set a String parameter or input: `value` is valid UTF-8 without NUL bytes, at most
+    /// [`crate::table::STRING_MAX_BYTES`] long (the layer has checked it).
+    fn set_string(&mut self, vr: u32, value: &str) -> ModelResult<()> {
+        let _ = value;
+        Err(ModelError::error(format!(
+            "no String variable with value reference {vr}"
+        )))
+    }
+
     /// `fmi2ExitInitializationMode`: validate all parameters together and prepare stepping from
     /// `start_time` (s). On `Err` the instance stays in initialization mode, unchanged.
     fn initialize(&mut self, start_time: f64) -> ModelResult<()>;

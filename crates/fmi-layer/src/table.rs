@@ -73,7 +73,18 @@ pub enum Kind {
         /// Start value.
         start: Option<bool>,
     },
+    /// An `fmi2String` / `fmi3String`: UTF-8 text without NUL bytes, at most
+    /// [`STRING_MAX_BYTES`] bytes long.
+    String {
+        /// Start value.
+        start: Option<&'static str>,
+    },
 }
+
+/// The longest String value the layer accepts from an importer or hands to one, in bytes
+/// (without the terminating NUL): the longest path Linux accepts (`PATH_MAX`), so that a file
+/// name always fits and a runaway unterminated buffer is refused with a message.
+pub const STRING_MAX_BYTES: usize = 4096;
 
 /// A Real with a start value, a unit and optional inclusive bounds (for table rows).
 pub const fn real(start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>) -> Kind {
@@ -109,6 +120,11 @@ pub const fn boolean(start: bool) -> Kind {
     Kind::Boolean { start: Some(start) }
 }
 
+/// A String with a start value.
+pub const fn string(start: &'static str) -> Kind {
+    Kind::String { start: Some(start) }
+}
+
 /// Base type of a variable, as FMI's get/set functions see it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VarType {
@@ -118,6 +134,8 @@ pub enum VarType {
     Integer,
     /// `fmi2Boolean`
     Boolean,
+    /// `fmi2String`
+    String,
 }
 
 impl Kind {
@@ -127,6 +145,7 @@ impl Kind {
             Kind::Real { .. } => VarType::Real,
             Kind::Integer { .. } => VarType::Integer,
             Kind::Boolean { .. } => VarType::Boolean,
+            Kind::String { .. } => VarType::String,
         }
     }
 }

@@ -332,7 +332,7 @@ fn bad_values_and_references() {
         OK
     );
     assert_eq!(b, 1);
-    // Strings: none exist.
+    // Strings: the oscillator has none (tests/strings.rs drives a model that has).
     let mut s: sys::fmi2String = null();
     assert_eq!(
         unsafe { abi::get_string::<M>(f.c, null(), 0, null_mut()) },

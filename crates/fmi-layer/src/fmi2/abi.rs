@@ -338,8 +338,8 @@ setter!(
     set_boolean, SetBoolean, set_boolean, fmi2Boolean
 );
 
-/// `fmi2GetString`: there are no String variables; `nvr = 0` is OK, anything else an
-/// unknown value reference.
+/// `fmi2GetString`: pointers to NUL-terminated UTF-8 strings the instance owns (valid at
+/// least until the next call of the instance, see [`Instance::get_string`]).
 ///
 /// # Safety
 /// As for [`with_instance`]; `vr` and `value` point to `nvr` elements when `nvr > 0`.
@@ -353,16 +353,45 @@ pub unsafe fn get_string<M: Model>(
     unsafe {
         with_instance::<M>(c, Func::GetString, |inst| {
             let vrs = slice(vr, nvr, "vr")?;
-            slice_mut(value, nvr, "value")?;
-            inst.check_string_vrs(vrs)
+            let out = slice_mut(value, nvr, "value")?;
+            inst.get_string(vrs, out)
         })
     }
 }
 
-/// `fmi2SetString`: as [`get_string`].
+/// The bytes of each C string of `ptrs` (without the NUL), `None` for a NULL pointer. Each is
+/// read up to its NUL or, when none comes within `STRING_MAX_BYTES + 1` bytes, that far: a
+/// value too long is refused by [`Instance::set_string`] by its length, and an unterminated
+/// buffer is not read past the limit.
 ///
 /// # Safety
-/// As for [`with_instance`]; `vr` and `value` point to `nvr` elements when `nvr > 0`.
+/// Every non-NULL pointer points to a NUL-terminated string, or to at least
+/// `STRING_MAX_BYTES + 1` readable bytes.
+pub(crate) unsafe fn c_strings<'a>(ptrs: &[*const c_char]) -> Vec<Option<&'a [u8]>> {
+    const LIMIT: usize = crate::table::STRING_MAX_BYTES + 1;
+    ptrs.iter()
+        .map(|&p| {
+            if p.is_null() {
+                return None;
+            }
+            let mut n = 0;
+            // SAFETY: the string is NUL-terminated or has LIMIT readable bytes (contract);
+            // reading stops at the first NUL or at LIMIT.
+            while n < LIMIT && unsafe { *p.add(n) } != 0 {
+                n += 1;
+            }
+            // SAFETY: the `n` bytes just read are initialized and live for the call.
+            Some(unsafe { std::slice::from_raw_parts(p.cast::<u8>(), n) })
+        })
+        .collect()
+}
+
+/// `fmi2SetString`: each value is copied; NULL elements, invalid UTF-8 and values longer than
+/// [`crate::table::STRING_MAX_BYTES`] bytes are refused, and then nothing is set.
+///
+/// # Safety
+/// As for [`with_instance`]; `vr` and `value` point to `nvr` elements when `nvr > 0`; each
+/// `value[i]` is NULL or a NUL-terminated string.
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -373,8 +402,8 @@ pub unsafe fn set_string<M: Model>(
     unsafe {
         with_instance::<M>(c, Func::SetString, |inst| {
             let vrs = slice(vr, nvr, "vr")?;
-            slice(value, nvr, "value")?;
-            inst.check_string_vrs(vrs)
+            let ptrs = slice(value, nvr, "value")?;
+            inst.set_string(vrs, &c_strings(ptrs))
         })
     }
 }

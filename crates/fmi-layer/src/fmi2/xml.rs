@@ -120,6 +120,8 @@ struct ScalarVariable {
     integer: Option<IntegerType>,
     #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
     boolean: Option<BooleanType>,
+    #[serde(rename = "String", skip_serializing_if = "Option::is_none")]
+    string: Option<StringType>,
 }
 
 #[derive(Serialize)]
@@ -152,6 +154,13 @@ struct IntegerType {
 struct BooleanType {
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<bool>,
+}
+
+/// `<String start="..."/>`; the serializer escapes the attribute (`&`, `<`, `>`, `"`, `'`).
+#[derive(Serialize)]
+struct StringType {
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<&'static str>,
 }
 
 #[derive(Serialize)]
@@ -191,6 +200,7 @@ fn scalar_variable<M: Model>(v: &Variable) -> ScalarVariable {
         real: None,
         integer: None,
         boolean: None,
+        string: None,
     };
     match v.kind {
         Kind::Real {
@@ -216,6 +226,7 @@ fn scalar_variable<M: Model>(v: &Variable) -> ScalarVariable {
         }
         Kind::Integer { start, min, max } => sv.integer = Some(IntegerType { min, max, start }),
         Kind::Boolean { start } => sv.boolean = Some(BooleanType { start }),
+        Kind::String { start } => sv.string = Some(StringType { start }),
     }
     sv
 }

@@ -348,6 +348,53 @@ pub unsafe fn set_boolean<M: Model>(
     }
 }
 
+/// `fmi3GetString`: as `fmi2GetString`, with `nValues` equal to `nValueReferences` (every
+/// variable is a scalar).
+///
+/// # Safety
+/// As for [`with_instance`]; `vr` has `nvr` and `values` `n_values` elements.
+pub unsafe fn get_string<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::GetString, |inst| {
+            check_counts(nvr, n_values)?;
+            inst.get_string(
+                slice(vr, nvr, "valueReferences")?,
+                slice_mut(values, n_values, "values")?,
+            )
+        })
+    }
+}
+
+/// `fmi3SetString`: as `fmi2SetString`, with `nValues` equal to `nValueReferences`.
+///
+/// # Safety
+/// As for [`with_instance`]; `vr` has `nvr` and `values` `n_values` elements, each NULL or a
+/// NUL-terminated string.
+pub unsafe fn set_string<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: contract of this function.
+    unsafe {
+        with_instance::<M>(c, Func::SetString, |inst| {
+            check_counts(nvr, n_values)?;
+            let vrs = slice(vr, nvr, "valueReferences")?;
+            let ptrs = slice(values, n_values, "values")?;
+            inst.set_string(vrs, &two::c_strings(ptrs))
+        })
+    }
+}
+
 /// A getter or setter of a type the table has no variable of (`type_name`): only the empty call
 /// succeeds.
 ///

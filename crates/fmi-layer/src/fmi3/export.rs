@@ -212,10 +212,10 @@ macro_rules! export_fmi3 {
                 { $crate::fmi3::abi::set_boolean::<M>(c, vr, nvr, v, nv) });
             $crate::export_fmi3!(@fn fmi3GetStringTYPE,
                 fmi3GetString(c: fmi3::fmi3Instance, vr: *const fmi3::fmi3ValueReference, nvr: usize, v: *mut fmi3::fmi3String, nv: usize) -> fmi3::fmi3Status
-                { let _ = (v, nv); $crate::fmi3::abi::absent::<M>(c, vr, nvr, "String") });
+                { $crate::fmi3::abi::get_string::<M>(c, vr, nvr, v, nv) });
             $crate::export_fmi3!(@fn fmi3SetStringTYPE,
                 fmi3SetString(c: fmi3::fmi3Instance, vr: *const fmi3::fmi3ValueReference, nvr: usize, v: *const fmi3::fmi3String, nv: usize) -> fmi3::fmi3Status
-                { let _ = (v, nv); $crate::fmi3::abi::absent::<M>(c, vr, nvr, "String") });
+                { $crate::fmi3::abi::set_string::<M>(c, vr, nvr, v, nv) });
             $crate::export_fmi3!(@fn fmi3GetBinaryTYPE,
                 fmi3GetBinary(c: fmi3::fmi3Instance, vr: *const fmi3::fmi3ValueReference, nvr: usize, sizes: *mut usize, v: *mut fmi3::fmi3Binary, nv: usize) -> fmi3::fmi3Status
                 { let _ = (sizes, v, nv); $crate::fmi3::abi::absent::<M>(c, vr, nvr, "Binary") });

@@ -112,6 +112,34 @@ enum ModelVariable {
     Float64(VariableAttrs),
     Int32(VariableAttrs),
     Boolean(VariableAttrs),
+    String(StringAttrs),
+}
+
+/// A `<String>` variable: its start value is a child element, `<Start value="..."/>` (FMI 3.0
+/// section 2.4.7.6: String variables may be arrays, so each start value is an element of its
+/// own); the serializer escapes the attribute.
+#[derive(Serialize)]
+struct StringAttrs {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "Start", skip_serializing_if = "Option::is_none")]
+    start: Option<StringStart>,
+}
+
+#[derive(Serialize)]
+struct StringStart {
+    #[serde(rename = "@value")]
+    value: &'static str,
 }
 
 #[derive(Serialize)]
@@ -202,6 +230,17 @@ fn variable<M: Model>(v: &Variable) -> ModelVariable {
             a.start = start.filter(|_| with_start).map(|x| x.to_string());
             ModelVariable::Boolean(a)
         }
+        Kind::String { start } => ModelVariable::String(StringAttrs {
+            name: a.name,
+            value_reference: a.value_reference,
+            description: a.description,
+            causality: a.causality,
+            variability: a.variability,
+            initial: a.initial,
+            start: start
+                .filter(|_| with_start)
+                .map(|value| StringStart { value }),
+        }),
     }
 }
 
