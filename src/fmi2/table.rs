@@ -247,6 +247,13 @@ pub fn markdown() -> String {
                 max.map(|m| m.to_string()),
             ),
             Kind::Boolean { start } => ("Boolean", start.map(|s| s.to_string()), None, None, None),
+            Kind::String { start } => (
+                "String",
+                start.map(|s| format!("\"{s}\"")),
+                None,
+                None,
+                None,
+            ),
         };
         let causality = match v.causality {
             Causality::Parameter => "parameter",

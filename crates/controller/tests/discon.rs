@@ -316,3 +316,75 @@ fn the_fmu_model_makes_the_final_call_once_and_refuses_to_step_after_it() {
     let e = fmu.do_step(0.1, 0.01).unwrap_err();
     assert!(e.message.contains("final call"), "{}", e.message);
 }
+
+// ---- The String parameters discon_library and discon_infile ----------------------------
+
+use controller::fmi2::table::Var;
+
+#[test]
+fn the_file_parameters_start_empty_and_round_trip_through_the_model_and_its_state() {
+    let mut m = ControllerFmu::new();
+    assert_eq!(m.get_string(Var::DisconLibrary as u32).unwrap(), "");
+    assert_eq!(m.get_string(Var::DisconInfile as u32).unwrap(), "");
+    m.set_string(Var::DisconLibrary as u32, "/opt/ctrl/libdiscon.so")
+        .unwrap();
+    m.set_string(Var::DisconInfile as u32, "tuning/DISCON.IN")
+        .unwrap();
+    let back = ControllerFmu::deserialize(&m.serialize()).unwrap();
+    assert_eq!(
+        back.get_string(Var::DisconLibrary as u32).unwrap(),
+        "/opt/ctrl/libdiscon.so"
+    );
+    assert_eq!(
+        back.get_string(Var::DisconInfile as u32).unwrap(),
+        "tuning/DISCON.IN"
+    );
+    // not a String variable
+    assert!(m.set_string(Var::Dt as u32, "0.01").is_err());
+    assert!(m.get_string(Var::Dt as u32).is_err());
+}
+
+#[test]
+fn a_parameter_path_that_does_not_exist_is_an_error_naming_it_and_its_source() {
+    let mut m = ControllerFmu::new();
+    m.set_string(Var::DisconLibrary as u32, "/nonexistent/libdiscon.so")
+        .unwrap();
+    m.set_string(Var::DisconInfile as u32, discon_in().to_str().unwrap())
+        .unwrap();
+    let e = m.initialize(0.0).unwrap_err();
+    assert!(
+        e.message
+            .contains("controller library /nonexistent/libdiscon.so does not exist")
+            && e.message
+                .contains("parameter discon_library = \"/nonexistent/libdiscon.so\""),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn a_relative_parameter_path_is_taken_from_the_current_directory() {
+    let mut m = ControllerFmu::new();
+    m.set_string(Var::DisconLibrary as u32, "/nonexistent/libdiscon.so")
+        .unwrap();
+    m.set_string(Var::DisconInfile as u32, "no/such/DISCON.IN")
+        .unwrap();
+    let cwd = std::env::current_dir().unwrap();
+    let (lib, infile) = m.files().unwrap();
+    assert_eq!(lib, PathBuf::from("/nonexistent/libdiscon.so"));
+    assert_eq!(infile, cwd.join("no/such/DISCON.IN"));
+}
+
+#[test]
+fn rosco_runs_from_the_file_parameters() {
+    let lib = need_rosco!();
+    let mut m = ControllerFmu::new();
+    m.set_string(Var::DisconLibrary as u32, lib.to_str().unwrap())
+        .unwrap();
+    m.set_string(Var::DisconInfile as u32, discon_in().to_str().unwrap())
+        .unwrap();
+    m.initialize(0.0).unwrap();
+    m.do_step(0.0, 0.02).unwrap();
+    assert_eq!(m.get_integer(Var::Calls as u32).unwrap(), 2);
+    m.finish().unwrap();
+}

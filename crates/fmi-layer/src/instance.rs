@@ -14,7 +14,7 @@
 //!   other state is rejected with `fmi2Error` and changes nothing.
 //! - A rejected `fmi2Set*` call with several values changes none of them.
 //! - String values are UTF-8 without NUL bytes, at most
-//!   [`STRING_MAX_BYTES`](crate::table::STRING_MAX_BYTES) long; a NULL string, invalid UTF-8 or
+//!   [`STRING_MAX_BYTES`] long; a NULL string, invalid UTF-8 or
 //!   a longer value is refused with a message naming the variable.
 //! - `fmi2DoStep` requires `currentCommunicationPoint` to equal the instance time within
 //!   [`time_tolerance`] (`1e-12 * max(1, |t|)`); after the step the instance time is

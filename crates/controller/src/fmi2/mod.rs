@@ -12,18 +12,32 @@
 //! are held between calls and are outputs from the end of the step that made the call.
 //!
 //! # Library and parameter file
-//! By default the FMU's own `resources/`: `rosco/lib/libdiscon.so` (ROSCO's build from its
-//! PyPI wheel, with its runtime libraries in `rosco.libs/` and ROSCO's licence) and
-//! `DISCON.IN` (tuned for this turbine by `controller/tune.py`). The FMI layer has no String
-//! variables yet, so other files are chosen by the environment variables
-//! [`ENV_LIBRARY`] and [`ENV_INFILE`] (read when initialization ends), or, from Rust, by
-//! [`ControllerFmu::set_files`].
+//! Two String parameters (fixed) choose them: `discon_library` (the DISCON shared library) and
+//! `discon_infile` (its parameter file, passed as `accINFILE`). For each file the first of
+//! these that is given wins:
+//! 1. from Rust, [`ControllerFmu::set_files`];
+//! 2. the parameter, when not empty;
+//! 3. the environment variable, [`ENV_LIBRARY`] or [`ENV_INFILE`], when set and not empty;
+//! 4. the copy bundled in the FMU's `resources/`: `rosco/lib/libdiscon.so` (ROSCO's build from
+//!    its PyPI wheel, with its runtime libraries in `rosco.libs/` and ROSCO's licence) and
+//!    `DISCON.IN` (tuned for this turbine by `controller/tune.py`).
+//!
+//! A parameter beats the environment because it belongs to one instance, while an environment
+//! variable holds for the whole process: two instances in one process can then run different
+//! controllers. A relative path (parameter or environment variable) is taken from the current
+//! working directory when initialization ends. The files are looked at only then
+//! (`fmi2ExitInitializationMode`): a path that does not exist, a library that does not load or
+//! a parameter file the controller refuses is an `fmi2Error` whose message names the path and
+//! where it came from.
 //!
 //! # FMU state
 //! The library keeps its state in its own memory, which cannot be saved. A serialized state
 //! taken after initialization is refused by `fmi2DeSerializeFMUstate`; an in-memory state
 //! (`fmi2GetFMUstate`) may be set back only while the controller has not been called since it
 //! was taken: a step after restoring an older state is refused with an error that says so.
+//! A state holds the parameters and inputs, the String parameters `discon_library` and
+//! `discon_infile` included as they were set (relative paths are resolved only when
+//! initialization ends; a choice made by [`ControllerFmu::set_files`] is not part of it).
 #![forbid(unsafe_code)]
 
 pub mod table;
@@ -74,8 +88,8 @@ pub static INFO: ModelInfo = ModelInfo {
     linear: false,
 };
 
-/// Version of the serialized state layout of [`ControllerFmu`].
-pub const STATE_VERSION: u32 = 1;
+/// Version of the serialized state layout of [`ControllerFmu`] (2: with the file parameters).
+pub const STATE_VERSION: u32 = 2;
 
 /// The running controller shared by an instance and its in-memory FMU states.
 #[derive(Debug)]
@@ -90,6 +104,10 @@ struct Running {
 pub struct ControllerFmu {
     dt: f64,
     inputs: Measurements,
+    /// The `discon_library` parameter ("" for the default).
+    library: String,
+    /// The `discon_infile` parameter ("" for the default).
+    infile: String,
     files: Option<(PathBuf, PathBuf)>,
     run: Option<Arc<Mutex<Running>>>,
     /// Demands of the last call.
@@ -116,39 +134,80 @@ fn resources_of(so: &Path) -> Option<PathBuf> {
     dir.is_dir().then_some(dir)
 }
 
+/// A file chosen for the controller, with where the choice came from (for messages).
+#[derive(Debug, Clone, PartialEq)]
+struct Chosen {
+    path: PathBuf,
+    source: String,
+}
+
+/// `p` as an absolute path: a relative one is taken from the current working directory.
+fn absolute(p: &Path) -> PathBuf {
+    if p.is_absolute() {
+        return p.to_path_buf();
+    }
+    std::env::current_dir()
+        .map(|d| d.join(p))
+        .unwrap_or_else(|_| p.to_path_buf())
+}
+
 impl ControllerFmu {
-    /// Use `library` and `infile` instead of the environment variables or the bundled files.
+    /// Use `library` and `infile`, before the parameters, the environment variables and the
+    /// bundled files.
     pub fn set_files(&mut self, library: impl Into<PathBuf>, infile: impl Into<PathBuf>) {
         self.files = Some((library.into(), infile.into()));
     }
 
     /// The library and parameter file initialization will use: [`ControllerFmu::set_files`],
-    /// else [`ENV_LIBRARY`] / [`ENV_INFILE`], else the bundled files in the FMU's resources.
+    /// else the parameters `discon_library` / `discon_infile` when not empty, else
+    /// [`ENV_LIBRARY`] / [`ENV_INFILE`] when set and not empty, else the bundled files in the
+    /// FMU's resources. Relative paths are made absolute from the current directory.
     pub fn files(&self) -> Result<(PathBuf, PathBuf), String> {
-        if let Some(f) = &self.files {
-            return Ok(f.clone());
+        let (lib, infile) = self.choose()?;
+        Ok((lib.path, infile.path))
+    }
+
+    fn choose(&self) -> Result<(Chosen, Chosen), String> {
+        if let Some((lib, infile)) = &self.files {
+            let rust = |p: &PathBuf| Chosen {
+                path: p.clone(),
+                source: "ControllerFmu::set_files".into(),
+            };
+            return Ok((rust(lib), rust(infile)));
         }
-        let env_lib = std::env::var_os(ENV_LIBRARY).map(PathBuf::from);
-        let env_in = std::env::var_os(ENV_INFILE).map(PathBuf::from);
         let so = crate::discon::this_object_file();
         let resources = so.as_deref().and_then(resources_of);
-        let bundled = |rel: &str, var: &str| -> Result<PathBuf, String> {
+        let pick = |param: &str, name: &str, env: &str, rel: &str| -> Result<Chosen, String> {
+            if !param.is_empty() {
+                return Ok(Chosen {
+                    path: absolute(Path::new(param)),
+                    source: format!("parameter {name} = \"{param}\""),
+                });
+            }
+            if let Some(v) = std::env::var_os(env).filter(|v| !v.is_empty()) {
+                return Ok(Chosen {
+                    path: absolute(Path::new(&v)),
+                    source: format!("environment variable {env} = \"{}\"", v.to_string_lossy()),
+                });
+            }
             match &resources {
-                Some(r) => Ok(r.join(rel)),
+                Some(r) => Ok(Chosen {
+                    path: r.join(rel),
+                    source: "the copy bundled in the FMU's resources".into(),
+                }),
                 None => Err(format!(
-                    "no controller file: {var} is not set and {} is not inside an FMU with a resources/ folder (expected resources/{rel})",
+                    "no controller file: parameter {name} is empty, {env} is not set and {} is not inside an FMU with a resources/ folder (expected resources/{rel})",
                     so.as_deref().map(|p| p.display().to_string()).unwrap_or_else(|| "this binary".into())
                 )),
             }
         };
-        let lib = match env_lib {
-            Some(p) => p,
-            None => bundled(BUNDLED_LIBRARY, ENV_LIBRARY)?,
-        };
-        let infile = match env_in {
-            Some(p) => p,
-            None => bundled(BUNDLED_INFILE, ENV_INFILE)?,
-        };
+        let lib = pick(
+            &self.library,
+            "discon_library",
+            ENV_LIBRARY,
+            BUNDLED_LIBRARY,
+        )?;
+        let infile = pick(&self.infile, "discon_infile", ENV_INFILE, BUNDLED_INFILE)?;
         Ok((lib, infile))
     }
 
@@ -236,6 +295,8 @@ impl Model for ControllerFmu {
                 pitch: 0.0,
                 wind_speed: 11.5,
             },
+            library: String::new(),
+            infile: String::new(),
             files: None,
             run: None,
             demands: Demands::default(),
@@ -291,15 +352,41 @@ impl Model for ControllerFmu {
         }
     }
 
+    fn get_string(&self, vr: u32) -> ModelResult<String> {
+        match Var::from_vr(vr).ok_or_else(|| unknown(vr, "String"))? {
+            Var::DisconLibrary => Ok(self.library.clone()),
+            Var::DisconInfile => Ok(self.infile.clone()),
+            _ => Err(unknown(vr, "String")),
+        }
+    }
+
+    fn set_string(&mut self, vr: u32, value: &str) -> ModelResult<()> {
+        match Var::from_vr(vr).ok_or_else(|| unknown(vr, "String"))? {
+            Var::DisconLibrary => self.library = value.to_string(),
+            Var::DisconInfile => self.infile = value.to_string(),
+            _ => return Err(unknown(vr, "String")),
+        }
+        Ok(())
+    }
+
     fn terminate(&mut self) -> ModelResult<()> {
         self.finish()
     }
 
     fn initialize(&mut self, start_time: f64) -> ModelResult<()> {
-        let (library, infile) = self.files().map_err(ModelError::error)?;
+        let (library, infile) = self.choose().map_err(ModelError::error)?;
+        for (what, f) in [("library", &library), ("parameter file", &infile)] {
+            if !f.path.is_file() {
+                return Err(ModelError::error(format!(
+                    "controller {what} {} does not exist or is not a file (from {})",
+                    f.path.display(),
+                    f.source
+                )));
+            }
+        }
         let config = ControllerConfig {
-            library,
-            infile,
+            library: library.path,
+            infile: infile.path,
             dt: self.dt,
         };
         let controller =
@@ -375,6 +462,8 @@ impl Model for ControllerFmu {
             w.f64(x);
         }
         w.bool(self.run.is_some());
+        w.str(&self.library);
+        w.str(&self.infile);
         w.0
     }
 
@@ -399,6 +488,8 @@ fn decode(bytes: &[u8]) -> Result<ControllerFmu, String> {
         wind_speed: r.f64("v_wind")?,
     };
     let initialized = r.bool("initialized")?;
+    let library = r.str("discon_library")?;
+    let infile = r.str("discon_infile")?;
     r.finish()?;
     if initialized {
         return Err(
@@ -411,5 +502,7 @@ fn decode(bytes: &[u8]) -> Result<ControllerFmu, String> {
     let mut fmu = ControllerFmu::new();
     fmu.dt = dt;
     fmu.inputs = inputs;
+    fmu.library = library;
+    fmu.infile = infile;
     Ok(fmu)
 }

@@ -2,7 +2,7 @@
 //! references, get/set dispatch, `modelDescription.xml` and the FMU's documentation.
 #![forbid(unsafe_code)]
 
-use fmi_layer::table::{real, Initial, Kind, UnitDefinition};
+use fmi_layer::table::{real, string, Initial, Kind, UnitDefinition};
 
 const POS: Option<f64> = Some(0.0);
 const CALC: Option<Initial> = Some(Initial::Calculated);
@@ -38,6 +38,10 @@ fmi_layer::variable_table! {
 
     Dt = 100, "dt", real(0.01, "s", POS, None), Parameter, Fixed, None,
         "Controller time step (avrSWAP record 3): DISCON is called at start_time + k*dt, at the first communication point at or before each such instant; must be > 0", [];
+    DisconLibrary = 101, "discon_library", string(""), Parameter, Fixed, None,
+        "Path of the DISCON controller library (a Bladed-style shared library exporting DISCON). Empty: the environment variable CONTROLLER_DISCON_LIBRARY if set, else the FMU's bundled ROSCO (resources/rosco/lib/libdiscon.so). A relative path is taken from the current working directory. Loaded when initialization ends: a path that does not exist or a library that does not load is an error then, naming the path", [];
+    DisconInfile = 102, "discon_infile", string(""), Parameter, Fixed, None,
+        "Path of the controller's parameter file, passed to DISCON as accINFILE (ROSCO: DISCON.IN). Empty: the environment variable CONTROLLER_DISCON_INFILE if set, else the FMU's bundled DISCON.IN (resources/DISCON.IN, tuned for this turbine). A relative path is taken from the current working directory. Read by the controller's first call when initialization ends", [];
 }
 
 /// The units the table uses, with their SI base-unit exponents.
