@@ -561,6 +561,26 @@ pub fn fix_checksum3(b: &mut [u8]) {
 
 // ---- fuzz input decoding -------------------------------------------------------------------
 
+/// `n` strings for `fmi3SetString`, each `None` (a NULL element), a short path, bytes that are
+/// not UTF-8, or a string one byte longer than the layer's limit (as `fuzz_strings` in
+/// `harness.rs`).
+pub fn fuzz_strings3(b: &mut Bytes3, n: usize) -> Vec<Option<CString>> {
+    (0..n)
+        .map(|_| match b.u8() % 5 {
+            0 => None,
+            1 => Some(c"DISCON.IN".to_owned()),
+            2 => CString::new(vec![b'a', 0xc3, 0x28, b.u8().max(1)]).ok(),
+            3 => CString::new(vec![b'x'; fmi_layer::table::STRING_MAX_BYTES + 1]).ok(),
+            _ => CString::new(
+                (0..usize::from(b.u8() % 16))
+                    .map(|_| b.u8().max(1))
+                    .collect::<Vec<u8>>(),
+            )
+            .ok(),
+        })
+        .collect()
+}
+
 /// A cursor over fuzz bytes; reads past the end give zeros.
 pub struct Bytes3<'a> {
     data: &'a [u8],
@@ -962,11 +982,30 @@ pub fn run_calls3(data: &[u8]) {
                     "fmi3ExitConfigurationMode",
                     (api.exit_configuration_mode)(c),
                 ),
-                32 => ("fmi3SetFloat32", {
+                32 if b.bool() => ("fmi3SetFloat32", {
                     let vrs = b.vrs();
                     let vals = vec![1.0f32; vrs.len()];
                     (api.set_float32)(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len())
                 }),
+                32 if b.bool() => ("fmi3SetString", {
+                    let vrs = b.vrs();
+                    let held = fuzz_strings3(&mut b, vrs.len());
+                    let strs: Vec<*const c_char> = held
+                        .iter()
+                        .map(|s| s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()))
+                        .collect();
+                    let n = b.len_for(strs.len()).min(strs.len());
+                    (api.set_string)(c, vrs.as_ptr(), vrs.len(), strs.as_ptr(), n)
+                }),
+                32 => {
+                    mutating = false;
+                    ("fmi3GetString", {
+                        let vrs = b.vrs();
+                        let mut v = vec![std::ptr::null(); vrs.len()];
+                        let n = b.len_for(v.len()).min(v.len());
+                        (api.get_string)(c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr(), n)
+                    })
+                }
                 33 => (
                     "fmi3EvaluateDiscreteStates",
                     (api.evaluate_discrete_states)(c),

@@ -627,6 +627,25 @@ impl<'a> Bytes<'a> {
     }
 }
 
+/// `n` strings for `fmi2SetString` / `fmi3SetString`, each `None` (a NULL element), a short
+/// path, bytes that are not UTF-8, or a string one byte longer than the layer's limit.
+pub fn fuzz_strings(b: &mut Bytes, n: usize) -> Vec<Option<CString>> {
+    (0..n)
+        .map(|_| match b.u8() % 5 {
+            0 => None,
+            1 => Some(c"DISCON.IN".to_owned()),
+            2 => CString::new(vec![b'a', 0xc3, 0x28, b.u8().max(1)]).ok(),
+            3 => CString::new(vec![b'x'; fmi_layer::table::STRING_MAX_BYTES + 1]).ok(),
+            _ => CString::new(
+                (0..usize::from(b.u8() % 16))
+                    .map(|_| b.u8().max(1))
+                    .collect::<Vec<u8>>(),
+            )
+            .ok(),
+        })
+        .collect()
+}
+
 /// Check the status is one of the five an FMI 2.0 function may return synchronously.
 fn valid_status(s: fmi2Status, what: &str) {
     assert!(s <= FATAL, "{what} returned status {s}");
@@ -718,11 +737,27 @@ pub fn run_calls(data: &[u8]) {
                 12 => {
                     let vrs = b.vrs();
                     let mut out = vec![std::ptr::null(); vrs.len()];
-                    let strs = [c"x".as_ptr(); 4];
+                    let held = fuzz_strings(&mut b, vrs.len());
+                    let strs: Vec<*const c_char> = held
+                        .iter()
+                        .map(|s| s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()))
+                        .collect();
+                    // now and then a NULL array with a nonzero length
+                    let null_array = b.u8() % 8 == 0;
                     if b.u8() & 1 == 0 {
-                        (api.get_string)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+                        let p = if null_array {
+                            std::ptr::null_mut()
+                        } else {
+                            out.as_mut_ptr()
+                        };
+                        (api.get_string)(c, vrs.as_ptr(), vrs.len(), p)
                     } else {
-                        (api.set_string)(c, vrs.as_ptr(), vrs.len(), strs.as_ptr())
+                        let p = if null_array {
+                            std::ptr::null()
+                        } else {
+                            strs.as_ptr()
+                        };
+                        (api.set_string)(c, vrs.as_ptr(), vrs.len(), p)
                     }
                 }
                 13 => {

@@ -1341,7 +1341,10 @@ impl<M: Model> Instance<M> {
                     s.len()
                 )));
             }
-            let row = self.index.row(vr).unwrap_or(0);
+            let row = self
+                .index
+                .row(vr)
+                .ok_or_else(|| FmiError::error(format!("unknown value reference {vr}")))?;
             let c = CString::new(s).map_err(|_| {
                 FmiError::error(format!(
                     "{}: the model's value contains a NUL byte and is not a C string",
