@@ -1,10 +1,11 @@
 """String variables through fmpy: Controller.fmu's file parameters ``discon_library`` and
 ``discon_infile``, FMI 2.0 and FMI 3.0.
 
-The references are the standard's rules (FMI 2.0 sections 2.1.7 and 2.2.7, FMI 3.0 sections
-2.2.6 and 2.4.7: a fixed parameter only before the end of initialization, the FMU copies what
-it is given) and ROSCO itself: a parameter file chosen by the parameter must give exactly the
-demands the same file gives when bundled, and a file with another rated power must change them.
+The references are the standard's rules (FMI 2.0 sections 2.1.7 and 2.2.7; FMI 3.0
+``fmi3GetString``, ``fmi3SetString`` and ``<String>``: a fixed parameter only before the end of
+initialization, the FMU copies what it is given) and ROSCO itself: a parameter file chosen by
+the parameter must give exactly the demands the same file gives when bundled, and a file with
+another rated power must change them.
 """
 
 from __future__ import annotations

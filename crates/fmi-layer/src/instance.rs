@@ -1322,7 +1322,7 @@ impl<M: Model> Instance<M> {
     /// reference is a readable String.
     ///
     /// # Lifetime of the returned strings
-    /// FMI 2.0 (section 2.1.7) and FMI 3.0 (section 2.2.6.2) let the FMU free or overwrite the
+    /// FMI 2.0 (section 2.1.7) and FMI 3.0 (`fmi3GetString`) let the FMU free or overwrite the
     /// returned strings at the next call on the instance, so importers copy them at once. The
     /// instance keeps one C string per String variable and replaces it only when a later get
     /// of that same variable finds its value changed: a pointer stays valid across any number

@@ -1,8 +1,8 @@
 //! String variables through both ABI fronts, as an importer calls them: a model with a fixed
 //! and a tunable String parameter and a String output that joins them. The expectations are
 //! the standard's: FMI 2.0 section 2.1.7 (get/set, the returned strings owned by the FMU) and
-//! section 2.2.7 (`<String start="..."/>`), FMI 3.0 section 2.2.6 (`fmi3GetString` /
-//! `fmi3SetString` with `nValues`) and section 2.4.7 (`<String><Start value="..."/></String>`),
+//! section 2.2.7 (`<String start="..."/>`), FMI 3.0 (`fmi3GetString` /
+//! `fmi3SetString` with `nValues`, and `<String><Start value="..."/></String>`),
 //! and the state rules of both (a fixed parameter only before the end of initialization).
 
 use std::ffi::{c_char, c_void, CStr, CString};

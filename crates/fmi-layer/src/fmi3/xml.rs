@@ -115,8 +115,8 @@ enum ModelVariable {
     String(StringAttrs),
 }
 
-/// A `<String>` variable: its start value is a child element, `<Start value="..."/>` (FMI 3.0
-/// section 2.4.7.6: String variables may be arrays, so each start value is an element of its
+/// A `<String>` variable: its start value is a child element, `<Start value="..."/>` (in the
+/// FMI 3.0 schema String variables may be arrays, so each start value is an element of its
 /// own); the serializer escapes the attribute.
 #[derive(Serialize)]
 struct StringAttrs {
