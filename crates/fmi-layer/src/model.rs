@@ -182,7 +182,10 @@ pub trait Model: Clone + Send + 'static {
         )))
     }
     /// Set a String parameter or input: `value` is valid UTF-8 without NUL bytes, at most
-    /// [`crate::table::STRING_MAX_BYTES`] long (the layer has checked it).
+    /// [`crate::table::STRING_MAX_BYTES`] long (the layer has checked it). As for Reals,
+    /// setting an input must not fail for such a value: several inputs are set in place. A
+    /// String the model holds is part of an in-memory FMU state (`fmi2GetFMUstate` clones the
+    /// model) and of a serialized one exactly when [`Model::serialize`] writes it.
     fn set_string(&mut self, vr: u32, value: &str) -> ModelResult<()> {
         let _ = value;
         Err(ModelError::error(format!(
