@@ -251,3 +251,58 @@ def test_fmi3_set_string_and_misuse(tmp_path):
         fmu.freeInstance()
     finally:
         shutil.rmtree(d, ignore_errors=True)
+
+
+
+def _moved_binary_run(fmu2, tmp_path, unzip_dir):
+    """Controller.so copied out of the FMU's folder tree and loaded from there (fmpy's
+    ``libraryPath``), with ``fmuResourceLocation`` the ``resources`` of ``unzip_dir``: the
+    status of initialization and one step, and the log."""
+    from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE,
+                           fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE, free)
+
+    md, d = fmu2
+    lib = tmp_path / "elsewhere" / "Controller.so"
+    lib.parent.mkdir(parents=True)
+    shutil.copy(pathlib.Path(d, "binaries", "linux64", "Controller.so"), lib)
+    messages = []
+
+    def logger(_env, _name, _status, _category, message):
+        messages.append(message.decode(errors="replace"))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    fmu = FMU2Slave(guid=md.guid, modelIdentifier=md.coSimulation.modelIdentifier,
+                    unzipDirectory=str(unzip_dir), libraryPath=str(lib), instanceName="moved")
+    fmu.instantiate(callbacks=callbacks)
+
+    def init_and_step():
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        fmu.doStep(0.0, 0.01)
+        fmu.terminate()
+
+    status = call_status(init_and_step)
+    fmu.freeInstance()
+    fmu.freeLibrary()
+    return status, "\n".join(messages)
+
+
+def test_bundled_files_come_from_the_resource_location_the_importer_names(fmu2, tmp_path):
+    # The binary alone elsewhere (its own path leads to no resources/): the bundled ROSCO and
+    # DISCON.IN come from the fmuResourceLocation the importer passes (FMI 2.0, fmi2Instantiate).
+    _, d = fmu2
+    status, log = _moved_binary_run(fmu2, tmp_path / "a", d)
+    assert status == FMI2_OK, log
+    # A resource location without resources, and none beside the binary: the bundled files are
+    # not found, and the error says where it looked.
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    status, log = _moved_binary_run(fmu2, tmp_path / "b", empty)
+    assert status == FMI2_ERROR
+    assert "the importer named no resources directory that exists" in log, log
+    assert str(empty / "resources") in log, log

@@ -865,6 +865,8 @@ pub struct Instance<M: Model> {
     /// The C string handed out for each String variable by its table row (see
     /// [`Instance::get_string`]); empty until the first get.
     strings: Vec<Option<CString>>,
+    /// The FMU's `resources` directory as the importer named it at instantiation.
+    resources: Option<std::path::PathBuf>,
 }
 
 impl<M: Model> Instance<M> {
@@ -894,6 +896,7 @@ impl<M: Model> Instance<M> {
             get_verdict: std::cell::RefCell::new(None),
             set_verdict: None,
             strings: Vec::new(),
+            resources: None,
         }
     }
 
@@ -915,6 +918,18 @@ impl<M: Model> Instance<M> {
     /// FMI 3.0 Co-Simulation: use Event Mode after initialization (`eventModeUsed`).
     pub fn set_event_mode_used(&mut self, used: bool) {
         self.event_mode_used = used;
+    }
+
+    /// The FMU's `resources` directory as the importer named it (see [`Model::set_resources`]):
+    /// kept, and handed to the model now and after each reset.
+    pub fn set_resources(&mut self, dir: Option<std::path::PathBuf>) {
+        self.model.set_resources(dir.as_deref());
+        self.resources = dir;
+    }
+
+    /// The `resources` directory the importer named at instantiation, if any.
+    pub fn resources(&self) -> Option<&std::path::Path> {
+        self.resources.as_deref()
     }
 
     /// The current state.
@@ -1089,6 +1104,7 @@ impl<M: Model> Instance<M> {
     /// categories, GUID and saved FMU states are kept.
     pub fn reset(&mut self) -> FmiResult {
         self.model = M::new();
+        self.model.set_resources(self.resources.as_deref());
         self.layer = Self::fresh_layer();
         Ok(())
     }
@@ -1992,6 +2008,8 @@ impl<M: Model> Instance<M> {
         let s = &self.snapshots[i];
         self.model = s.model.clone();
         self.layer = s.layer;
+        // A deserialized state does not carry the resources directory: this instance's holds.
+        self.model.set_resources(self.resources.as_deref());
         Ok(())
     }
 

@@ -38,6 +38,7 @@ pub mod instance;
 pub mod logging;
 mod macros;
 pub mod model;
+pub mod resources;
 pub mod structure;
 pub mod table;
 mod xml;

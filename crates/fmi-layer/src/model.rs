@@ -197,6 +197,14 @@ pub trait Model: Clone + Send + 'static {
     /// `start_time` (s). On `Err` the instance stays in initialization mode, unchanged.
     fn initialize(&mut self, start_time: f64) -> ModelResult<()>;
 
+    /// The FMU's unpacked `resources` directory as the importer named it at instantiation
+    /// (FMI 2.0 `fmuResourceLocation`, a `file:` URI; FMI 3.0 `resourcePath`; see
+    /// [`crate::resources`]), or `None` when it named none that is a local path. Called after
+    /// [`Model::new`] at instantiation and again after each reset. The default ignores it.
+    fn set_resources(&mut self, dir: Option<&std::path::Path>) {
+        let _ = dir;
+    }
+
     /// `fmi2Terminate` / `fmi3Terminate`: end the run (release what the run holds, make a
     /// final call to an external library). The instance is terminated whatever this returns;
     /// an `Err` is reported to the importer and logged.

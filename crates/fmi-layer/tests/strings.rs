@@ -644,6 +644,7 @@ fn the_fmi3_front_checks_counts_and_the_same_rules() {
             Interface::Fmi3Cs,
             name.as_ptr(),
             token.as_ptr(),
+            null(),
             false,
             false,
             &*log as *const Log as *mut c_void,

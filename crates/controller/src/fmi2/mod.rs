@@ -20,7 +20,9 @@
 //! 3. the environment variable, [`ENV_LIBRARY`] or [`ENV_INFILE`], when set and not empty;
 //! 4. the copy bundled in the FMU's `resources/`: `rosco/lib/libdiscon.so` (ROSCO's build from
 //!    its PyPI wheel, with its runtime libraries in `rosco.libs/` and ROSCO's licence) and
-//!    `DISCON.IN` (tuned for this turbine by `controller/tune.py`).
+//!    `DISCON.IN` (tuned for this turbine by `controller/tune.py`). The `resources/` folder is
+//!    the one the importer names at instantiation (`fmuResourceLocation`, `resourcePath`) when
+//!    it exists, else the one beside this binary's `binaries/<platform>/` folder.
 //!
 //! A parameter beats the environment because it belongs to one instance, while an environment
 //! variable holds for the whole process: two instances in one process can then run different
@@ -109,6 +111,8 @@ pub struct ControllerFmu {
     /// The `discon_infile` parameter ("" for the default).
     infile: String,
     files: Option<(PathBuf, PathBuf)>,
+    /// The FMU's resources directory as the importer named it at instantiation.
+    resources: Option<PathBuf>,
     run: Option<Arc<Mutex<Running>>>,
     /// Demands of the last call.
     demands: Demands,
@@ -175,8 +179,16 @@ impl ControllerFmu {
             };
             return Ok((rust(lib), rust(infile)));
         }
+        // The FMU's resources as the importer named them; else found from this binary's path
+        // (`<fmu>/binaries/<platform>/X.so`), for importers that name none.
         let so = crate::discon::this_object_file();
-        let resources = so.as_deref().and_then(resources_of);
+        let resources = match self.resources.as_ref().filter(|d| d.is_dir()) {
+            Some(d) => Some((d.clone(), "the importer's fmuResourceLocation/resourcePath")),
+            None => so
+                .as_deref()
+                .and_then(resources_of)
+                .map(|d| (d, "this binary's path")),
+        };
         let pick = |param: &str, name: &str, env: &str, rel: &str| -> Result<Chosen, String> {
             if !param.is_empty() {
                 return Ok(Chosen {
@@ -191,12 +203,16 @@ impl ControllerFmu {
                 });
             }
             match &resources {
-                Some(r) => Ok(Chosen {
+                Some((r, from)) => Ok(Chosen {
                     path: r.join(rel),
-                    source: "the copy bundled in the FMU's resources".into(),
+                    source: format!(
+                        "the copy bundled in the FMU's resources ({}, from {from})",
+                        r.display()
+                    ),
                 }),
                 None => Err(format!(
-                    "no controller file: parameter {name} is empty, {env} is not set and {} is not inside an FMU with a resources/ folder (expected resources/{rel})",
+                    "no controller file: parameter {name} is empty, {env} is not set, the importer named no resources directory{} and {} is not inside an FMU with a resources/ folder (expected resources/{rel})",
+                    self.resources.as_ref().map(|d| format!(" that exists ({} does not)", d.display())).unwrap_or_default(),
                     so.as_deref().map(|p| p.display().to_string()).unwrap_or_else(|| "this binary".into())
                 )),
             }
@@ -298,6 +314,7 @@ impl Model for ControllerFmu {
             library: String::new(),
             infile: String::new(),
             files: None,
+            resources: None,
             run: None,
             demands: Demands::default(),
             calls: 0,
@@ -367,6 +384,10 @@ impl Model for ControllerFmu {
             _ => return Err(unknown(vr, "String")),
         }
         Ok(())
+    }
+
+    fn set_resources(&mut self, dir: Option<&Path>) {
+        self.resources = dir.map(Path::to_path_buf);
     }
 
     fn terminate(&mut self) -> ModelResult<()> {

@@ -95,7 +95,7 @@ pub unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
-    _resource_location: fmi2String,
+    resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
@@ -144,6 +144,11 @@ pub unsafe fn instantiate<M: Model>(
         Ok(g) => g,
         Err(e) => return fail(&e.message),
     };
+    // SAFETY: NULL or NUL-terminated (contract). A location that is no string names no
+    // resources; it does not fail the instantiation.
+    let resources = unsafe { c_str(resource_location, "fmuResourceLocation") }
+        .ok()
+        .map(str::to_owned);
     let built = guard(|| {
         let ours = guid::<M>();
         if their_guid != ours {
@@ -151,8 +156,20 @@ pub unsafe fn instantiate<M: Model>(
                 "GUID mismatch: the importer passed {their_guid}, this binary has {ours} (modelDescription.xml and binary do not belong together)"
             ));
         }
-        let inst = Instance::<M>::for_interface(iface, sink(), logging_on != 0);
-        inst.log_call(|| "fmi2Instantiate: instance created".to_string());
+        let mut inst = Instance::<M>::for_interface(iface, sink(), logging_on != 0);
+        inst.set_resources(
+            resources
+                .as_deref()
+                .and_then(crate::resources::fmi2_resource_dir),
+        );
+        inst.log_call(|| {
+            format!(
+                "fmi2Instantiate: instance created, resources {}",
+                inst.resources()
+                    .map(|d| d.display().to_string())
+                    .unwrap_or_else(|| "not named (no local fmuResourceLocation)".into())
+            )
+        });
         Ok(Box::new(inst))
     });
     match built {

@@ -72,10 +72,13 @@ pub fn get_version() -> *const c_char {
 ///
 /// # Safety
 /// String arguments are NULL or NUL-terminated; `log` is NULL or a valid callback.
+// The arguments of the two C functions it serves, one for one.
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
     iface: Interface,
     instance_name: fmi3String,
     token: fmi3String,
+    resource_path: fmi3String,
     logging_on: fmi3Boolean,
     event_mode_used: fmi3Boolean,
     env: fmi3InstanceEnvironment,
@@ -104,6 +107,11 @@ pub unsafe fn instantiate<M: Model>(
         Ok(t) => t,
         Err(e) => return fail(&e.message),
     };
+    // SAFETY: NULL or NUL-terminated (contract). A path that is no string names no
+    // resources; it does not fail the instantiation.
+    let resources = unsafe { c_str(resource_path, "resourcePath") }
+        .ok()
+        .map(str::to_owned);
     let built = guard(|| {
         let ours = guid::<M>();
         if theirs != ours {
@@ -113,7 +121,19 @@ pub unsafe fn instantiate<M: Model>(
         }
         let mut inst = Instance::<M>::for_interface(iface, importer_sink(log, env), logging_on);
         inst.set_event_mode_used(event_mode_used);
-        inst.log_call(|| format!("{func}: instance created"));
+        inst.set_resources(
+            resources
+                .as_deref()
+                .and_then(crate::resources::fmi3_resource_dir),
+        );
+        inst.log_call(|| {
+            format!(
+                "{func}: instance created, resources {}",
+                inst.resources()
+                    .map(|d| d.display().to_string())
+                    .unwrap_or_else(|| "not named (resourcePath NULL or empty)".into())
+            )
+        });
         Ok(Box::new(inst))
     });
     match built {

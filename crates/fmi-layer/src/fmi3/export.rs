@@ -119,10 +119,10 @@ macro_rules! export_fmi3 {
                 { $crate::fmi3::abi::set_debug_logging::<M>(c, on, n, cat) });
             $crate::export_fmi3!(@fn fmi3InstantiateModelExchangeTYPE,
                 fmi3InstantiateModelExchange(name: fmi3::fmi3String, token: fmi3::fmi3String, res: fmi3::fmi3String, visible: fmi3::fmi3Boolean, on: fmi3::fmi3Boolean, env: fmi3::fmi3InstanceEnvironment, log: fmi3::fmi3LogMessageCallback) -> fmi3::fmi3Instance
-                { let _ = (res, visible); $crate::fmi3::abi::instantiate::<M>($crate::instance::Interface::Fmi3Me, name, token, on, false, env, log) });
+                { let _ = visible; $crate::fmi3::abi::instantiate::<M>($crate::instance::Interface::Fmi3Me, name, token, res, on, false, env, log) });
             $crate::export_fmi3!(@fn fmi3InstantiateCoSimulationTYPE,
                 fmi3InstantiateCoSimulation(name: fmi3::fmi3String, token: fmi3::fmi3String, res: fmi3::fmi3String, visible: fmi3::fmi3Boolean, on: fmi3::fmi3Boolean, event: fmi3::fmi3Boolean, early: fmi3::fmi3Boolean, req: *const fmi3::fmi3ValueReference, nreq: usize, env: fmi3::fmi3InstanceEnvironment, log: fmi3::fmi3LogMessageCallback, update: fmi3::fmi3IntermediateUpdateCallback) -> fmi3::fmi3Instance
-                { let _ = (res, visible, early, req, nreq, update); $crate::fmi3::abi::instantiate::<M>($crate::instance::Interface::Fmi3Cs, name, token, on, event, env, log) });
+                { let _ = (visible, early, req, nreq, update); $crate::fmi3::abi::instantiate::<M>($crate::instance::Interface::Fmi3Cs, name, token, res, on, event, env, log) });
             $crate::export_fmi3!(@fn fmi3InstantiateScheduledExecutionTYPE,
                 fmi3InstantiateScheduledExecution(name: fmi3::fmi3String, token: fmi3::fmi3String, res: fmi3::fmi3String, visible: fmi3::fmi3Boolean, on: fmi3::fmi3Boolean, env: fmi3::fmi3InstanceEnvironment, log: fmi3::fmi3LogMessageCallback, clock: fmi3::fmi3ClockUpdateCallback, lock: fmi3::fmi3LockPreemptionCallback, unlock: fmi3::fmi3UnlockPreemptionCallback) -> fmi3::fmi3Instance
                 { let _ = (name, token, res, visible, on, clock, lock, unlock); $crate::fmi3::abi::instantiate_scheduled_execution(env, log) });
