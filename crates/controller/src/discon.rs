@@ -22,7 +22,11 @@
 //! file through the shared Fortran runtime, which hands out I/O unit numbers process-wide;
 //! first and final calls are serialised by one process-wide lock ([`FILE_CALLS`]) so that two
 //! controllers never open files at the same moment. Other calls of different images run in
-//! parallel.
+//! parallel. Two FMU binaries in one process (two unpacked copies of Controller.fmu, or its
+//! FMI 2.0 and FMI 3.0 builds) have a [`FILE_CALLS`] each but share the one Fortran runtime
+//! (the dynamic loader loads a library of the same name once), and gfortran aborts the process
+//! when one file is opened in two units at once; so those calls also take an exclusive lock on
+//! one file in the temporary directory ([`FILE_CALLS_LOCK`]), which every binary shares.
 
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::{Path, PathBuf};
@@ -37,6 +41,48 @@ type DisconFn = unsafe extern "C" fn(*mut f32, *mut i32, *const c_char, *const c
 
 /// Serialises the calls that open or close files (status 0 and −1) across all instances.
 static FILE_CALLS: Mutex<()> = Mutex::new(());
+
+/// The file every Controller binary locks (exclusively, `flock`) around the calls that
+/// open or close files, in [`std::env::temp_dir`]: one lock across all binaries of the process.
+pub const FILE_CALLS_LOCK: &str = "controller-discon-file-calls.lock";
+
+/// The lock on [`FILE_CALLS_LOCK`], held while the returned file lives (closing it releases the
+/// lock); `None` when the file cannot be opened or locked, and then only [`FILE_CALLS`] holds.
+fn lock_file_calls() -> Option<std::fs::File> {
+    let f = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(std::env::temp_dir().join(FILE_CALLS_LOCK))
+        .ok()?;
+    lock_exclusive(&f).then_some(f)
+}
+
+/// `flock(fd, LOCK_EX)`: blocks until this open file holds the exclusive lock; whether it does.
+/// (`File::lock` does this from Rust 1.89, above this crate's minimum Rust version.)
+#[cfg(unix)]
+fn lock_exclusive(f: &std::fs::File) -> bool {
+    use std::os::fd::AsRawFd;
+    extern "C" {
+        fn flock(fd: c_int, operation: c_int) -> c_int;
+    }
+    const LOCK_EX: c_int = 2;
+    loop {
+        // SAFETY: `flock` only takes a lock on the open file `f`, which lives for the call.
+        if unsafe { flock(f.as_raw_fd(), LOCK_EX) } == 0 {
+            return true;
+        }
+        if std::io::Error::last_os_error().kind() != std::io::ErrorKind::Interrupted {
+            return false;
+        }
+    }
+}
+
+/// No file lock where `flock` is not available: only [`FILE_CALLS`] holds.
+#[cfg(not(unix))]
+fn lock_exclusive(_: &std::fs::File) -> bool {
+    false
+}
 
 /// Counter for unique names of the private copies.
 static COPIES: AtomicU64 = AtomicU64::new(0);
@@ -175,7 +221,8 @@ impl Discon {
     pub fn call(&mut self, swap: &mut Swap) -> CallResult {
         let status = swap.get(crate::swap::STATUS);
         let _guard = if status <= 0.0 {
-            Some(FILE_CALLS.lock().unwrap_or_else(|p| p.into_inner()))
+            let in_image = FILE_CALLS.lock().unwrap_or_else(|p| p.into_inner());
+            Some((in_image, lock_file_calls()))
         } else {
             None
         };
