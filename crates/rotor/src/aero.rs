@@ -1703,10 +1703,10 @@ impl Rotor {
             w.params = Some(self.params);
         }
         let bits = inflow.pitch.to_bits();
+        // Whether the pitch is the previous evaluation's (the warm start then records this one).
         let keep = warm
             .as_deref_mut()
             .is_some_and(|w| w.pitch.replace(inflow.pitch).map(f64::to_bits) == Some(bits));
-        {}
         let pitch_trig = libm::sincos(inflow.pitch);
         let mut hints = Hints::default();
         for (i, s) in self.stations.iter().enumerate() {
