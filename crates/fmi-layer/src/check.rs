@@ -3,7 +3,7 @@
 
 use std::collections::HashSet;
 
-use crate::instance::{causality_name, variability_name};
+use crate::table::{causality_name, variability_name};
 use crate::table::{Causality, Initial, Kind, VarType, Variability, Variable, STRING_MAX_BYTES};
 use crate::Model;
 

@@ -1,8 +1,8 @@
 //! `documentation/index.html` from the table.
 
 use crate::guid::guid;
-use crate::instance::{causality_name, variability_name};
 use crate::table::Kind;
+use crate::table::{causality_name, variability_name};
 use crate::Model;
 
 /// Escape text for HTML.

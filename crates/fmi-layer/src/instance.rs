@@ -34,7 +34,10 @@ use crate::guid::{fnv1a_64, guid};
 use crate::logging::{Category, CATEGORIES};
 use std::ffi::{c_char, CString};
 
-use crate::table::{Causality, Kind, VarType, Variability, Variable, STRING_MAX_BYTES};
+use crate::table::{
+    causality_name, variability_name, Causality, Kind, VarType, Variability, Variable,
+    STRING_MAX_BYTES,
+};
 use crate::{Model, ModelError, Severity};
 
 /// An FMI status as returned by the functions of the standard.
@@ -2074,28 +2077,6 @@ fn with_name(v: &Variable, e: ModelError) -> FmiError {
         e.message = format!("{}: {}", v.name, e.message);
     }
     e
-}
-
-/// The FMI name of a causality.
-pub fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-/// The FMI name of a variability.
-pub fn variability_name(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
 }
 
 fn status_code(s: Status) -> u8 {

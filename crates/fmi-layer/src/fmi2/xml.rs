@@ -6,8 +6,8 @@ use serde::Serialize;
 use crate::xml::{self, real};
 
 use crate::guid::guid;
-use crate::instance::{causality_name, variability_name};
 use crate::structure;
+use crate::table::{causality_name, variability_name};
 use crate::table::{Kind, Variable};
 use crate::Model;
 

@@ -11,8 +11,8 @@ use crate::xml::{self, real};
 
 use crate::check::effective_initial;
 use crate::guid::guid;
-use crate::instance::{causality_name, variability_name};
 use crate::structure;
+use crate::table::{causality_name, variability_name};
 use crate::table::{Initial, Kind, Variable};
 use crate::Model;
 
