@@ -259,7 +259,7 @@ fn c_name(f: F) -> String {
     format!("fmi2{f:?}")
 }
 
-/// Code of a state in a serialized FMU state (`fmi_layer::instance::FmiState` order).
+/// Code of a state in a serialized FMU state (`fmi_layer::state::FmiState` order).
 fn state_code(s: St) -> u8 {
     match s {
         Instantiated => 1,

@@ -1,14 +1,16 @@
 //! The C boundary both ABI fronts share, each concern written once: [`guard`] (`catch_unwind`:
 //! a panic becomes an error status, the instance goes to state `Error`), [`with_instance`] (NULL
 //! instance, state mask, body, one log message per rejected call) and the pointer checks
-//! ([`slice`], [`slice_mut`], [`out_ref`], [`c_str`]; a NULL array is accepted only for length 0).
+//! ([`slice()`], [`slice_mut`], [`out_ref`], [`c_str`]; a NULL array is accepted only for length 0).
 //! FMI 2.0's `fmi2Component` and FMI 3.0's `fmi3Instance` are both `void*`, and both versions'
 //! status enums have the same values, so nothing here depends on the version.
 
 use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use crate::instance::{FmiError, FmiResult, Func, Instance, Status};
+use crate::instance::Instance;
+use crate::state::Func;
+use crate::status::{FmiError, FmiResult, Status};
 use crate::Model;
 
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {

@@ -4,9 +4,9 @@
 //! A model implements [`Model`] and describes its variables in a table ([`table::Variable`],
 //! [`variable_table!`]) and its continuous states in [`table::ModelInfo`]. The layout makes the
 //! version split visible:
-//! - the version-independent core: [`table`], [`model`], [`instance`] (the state machine of all
-//!   four interfaces), [`structure`], [`boundary`] (the C boundary: panics, NULL, state masks,
-//!   pointers), [`check`], [`guid`], [`docs`], [`bytes`], [`logging`], and the XML elements both
+//! - the version-independent core: [`table`], [`model`], [`state`] (the state machine of all
+//!   four interfaces), [`status`], [`instance`] (an instance and its calls), [`structure`], [`boundary`] (the C boundary: panics, NULL, state masks,
+//!   pointers), [`check`], [`guid`](mod@guid), [`docs`], [`bytes`], [`logging`], and the XML elements both
 //!   versions share;
 //! - [`fmi2`]: the FMI 2.0 C functions, [`export_fmi2!`] and the FMI 2.0 `modelDescription.xml`;
 //! - [`fmi3`]: the FMI 3.0 C functions, [`export_fmi3!`] and the FMI 3.0 `modelDescription.xml`.
@@ -39,6 +39,8 @@ pub mod logging;
 mod macros;
 pub mod model;
 pub mod resources;
+pub mod state;
+pub mod status;
 pub mod structure;
 pub mod table;
 mod xml;

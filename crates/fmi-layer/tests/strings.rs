@@ -12,7 +12,7 @@ use std::sync::Mutex;
 use fmi_layer::bytes::{Reader, Writer};
 use fmi_layer::fmi2::abi::{self, sys};
 use fmi_layer::fmi3::abi as abi3;
-use fmi_layer::instance::Interface;
+use fmi_layer::state::Interface;
 use fmi_layer::table::{
     string, Causality, DefaultExperiment, Initial, Kind, ModelInfo, Variability, Variable,
     STRING_MAX_BYTES,
@@ -696,7 +696,7 @@ fn the_fmi3_front_checks_counts_and_the_same_rules() {
         assert_eq!(
             abi3::simple::<M>(
                 c,
-                fmi_layer::instance::Func::ExitInitializationMode,
+                fmi_layer::state::Func::ExitInitializationMode,
                 fmi_layer::instance::Instance::<M>::exit_initialization_mode
             ),
             OK

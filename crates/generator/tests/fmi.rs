@@ -1,6 +1,8 @@
 //! `Generator.fmu` driven in-process through the FMI layer, as an importer would.
 
-use fmi_layer::instance::{FmiState, Instance, Status};
+use fmi_layer::instance::Instance;
+use fmi_layer::state::FmiState;
+use fmi_layer::status::Status;
 use fmi_layer::Model;
 use generator::fmi2::table::Var;
 use generator::fmi2::GeneratorFmu;

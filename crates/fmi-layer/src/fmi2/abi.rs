@@ -5,7 +5,7 @@
 //! - [`guard`]: `catch_unwind`; a panic becomes `fmi2Error` (the instance goes to state
 //!   `Error`) with a log message, or NULL from `fmi2Instantiate`;
 //! - [`with_instance`]: NULL component check, state mask check, status and log of the error;
-//! - [`slice`], [`slice_mut`], [`out_ref`], [`c_str`]: pointer checks, where a NULL array is
+//! - [`slice()`], [`slice_mut`], [`out_ref`], [`c_str`]: pointer checks, where a NULL array is
 //!   accepted only for length 0.
 //!
 //! This module is the only place with `unsafe` code.
@@ -20,10 +20,10 @@ use sys::{
 
 use crate::boundary::{self, c_str, guard, out_ref, slice, slice_mut, Environment};
 use crate::guid::guid;
-use crate::instance::{
-    FmiError, FmiResult, Func, Instance, Interface, LogSink, Snapshot, Status, StatusKind,
-};
+use crate::instance::{Instance, LogSink, Snapshot};
 use crate::logging::{escape, Category};
+use crate::state::{Func, Interface};
+use crate::status::{FmiError, FmiResult, Status, StatusKind};
 use crate::Model;
 
 /// The `fmi2Status` value of a [`Status`].

@@ -19,8 +19,10 @@ use sys::{
 use crate::boundary::{self, c_str, guard, out_ref, slice, slice_mut, Environment};
 use crate::fmi2::abi as two;
 use crate::guid::guid;
-use crate::instance::{FmiError, FmiResult, Func, Instance, Interface, LogSink, Status};
+use crate::instance::{Instance, LogSink};
 use crate::logging::{escape, Category};
+use crate::state::{Func, Interface};
+use crate::status::{FmiError, FmiResult, Status};
 use crate::Model;
 
 /// The `fmi3Status` value of a [`Status`].

@@ -119,10 +119,10 @@ macro_rules! export_fmi3 {
                 { $crate::fmi3::abi::set_debug_logging::<M>(c, on, n, cat) });
             $crate::export_fmi3!(@fn fmi3InstantiateModelExchangeTYPE,
                 fmi3InstantiateModelExchange(name: fmi3::fmi3String, token: fmi3::fmi3String, res: fmi3::fmi3String, visible: fmi3::fmi3Boolean, on: fmi3::fmi3Boolean, env: fmi3::fmi3InstanceEnvironment, log: fmi3::fmi3LogMessageCallback) -> fmi3::fmi3Instance
-                { let _ = visible; $crate::fmi3::abi::instantiate::<M>($crate::instance::Interface::Fmi3Me, name, token, res, on, false, env, log) });
+                { let _ = visible; $crate::fmi3::abi::instantiate::<M>($crate::state::Interface::Fmi3Me, name, token, res, on, false, env, log) });
             $crate::export_fmi3!(@fn fmi3InstantiateCoSimulationTYPE,
                 fmi3InstantiateCoSimulation(name: fmi3::fmi3String, token: fmi3::fmi3String, res: fmi3::fmi3String, visible: fmi3::fmi3Boolean, on: fmi3::fmi3Boolean, event: fmi3::fmi3Boolean, early: fmi3::fmi3Boolean, req: *const fmi3::fmi3ValueReference, nreq: usize, env: fmi3::fmi3InstanceEnvironment, log: fmi3::fmi3LogMessageCallback, update: fmi3::fmi3IntermediateUpdateCallback) -> fmi3::fmi3Instance
-                { let _ = (visible, early, req, nreq, update); $crate::fmi3::abi::instantiate::<M>($crate::instance::Interface::Fmi3Cs, name, token, res, on, event, env, log) });
+                { let _ = (visible, early, req, nreq, update); $crate::fmi3::abi::instantiate::<M>($crate::state::Interface::Fmi3Cs, name, token, res, on, event, env, log) });
             $crate::export_fmi3!(@fn fmi3InstantiateScheduledExecutionTYPE,
                 fmi3InstantiateScheduledExecution(name: fmi3::fmi3String, token: fmi3::fmi3String, res: fmi3::fmi3String, visible: fmi3::fmi3Boolean, on: fmi3::fmi3Boolean, env: fmi3::fmi3InstanceEnvironment, log: fmi3::fmi3LogMessageCallback, clock: fmi3::fmi3ClockUpdateCallback, lock: fmi3::fmi3LockPreemptionCallback, unlock: fmi3::fmi3UnlockPreemptionCallback) -> fmi3::fmi3Instance
                 { let _ = (name, token, res, visible, on, clock, lock, unlock); $crate::fmi3::abi::instantiate_scheduled_execution(env, log) });
@@ -134,16 +134,16 @@ macro_rules! export_fmi3 {
                 { $crate::fmi3::abi::enter_initialization_mode::<M>(c, td, tol, t0, sd, t1) });
             $crate::export_fmi3!(@fn fmi3ExitInitializationModeTYPE,
                 fmi3ExitInitializationMode(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::ExitInitializationMode, $crate::instance::Instance::<M>::exit_initialization_mode) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::ExitInitializationMode, $crate::instance::Instance::<M>::exit_initialization_mode) });
             $crate::export_fmi3!(@fn fmi3EnterEventModeTYPE,
                 fmi3EnterEventMode(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::EnterEventMode, $crate::instance::Instance::<M>::enter_event_mode) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::EnterEventMode, $crate::instance::Instance::<M>::enter_event_mode) });
             $crate::export_fmi3!(@fn fmi3TerminateTYPE,
                 fmi3Terminate(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::Terminate, $crate::instance::Instance::<M>::terminate) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::Terminate, $crate::instance::Instance::<M>::terminate) });
             $crate::export_fmi3!(@fn fmi3ResetTYPE,
                 fmi3Reset(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::Reset, $crate::instance::Instance::<M>::reset) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::Reset, $crate::instance::Instance::<M>::reset) });
             $crate::export_fmi3!(@fn fmi3GetFloat32TYPE,
                 fmi3GetFloat32(c: fmi3::fmi3Instance, vr: *const fmi3::fmi3ValueReference, nvr: usize, v: *mut fmi3::fmi3Float32, nv: usize) -> fmi3::fmi3Status
                 { let _ = (v, nv); $crate::fmi3::abi::absent::<M>(c, vr, nvr, "Float32") });
@@ -263,7 +263,7 @@ macro_rules! export_fmi3 {
                 { $crate::fmi3::abi::enter_configuration_mode::<M>(c) });
             $crate::export_fmi3!(@fn fmi3ExitConfigurationModeTYPE,
                 fmi3ExitConfigurationMode(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::ExitConfigurationMode, |_| Ok(())) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::ExitConfigurationMode, |_| Ok(())) });
             $crate::export_fmi3!(@fn fmi3GetIntervalDecimalTYPE,
                 fmi3GetIntervalDecimal(c: fmi3::fmi3Instance, vr: *const fmi3::fmi3ValueReference, nvr: usize, i: *mut fmi3::fmi3Float64, q: *mut fmi3::fmi3IntervalQualifier) -> fmi3::fmi3Status
                 { let _ = (i, q); $crate::fmi3::abi::absent::<M>(c, vr, nvr, "Clock") });
@@ -290,13 +290,13 @@ macro_rules! export_fmi3 {
                 { let _ = (ct, r); $crate::fmi3::abi::absent::<M>(c, vr, nvr, "Clock") });
             $crate::export_fmi3!(@fn fmi3EvaluateDiscreteStatesTYPE,
                 fmi3EvaluateDiscreteStates(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::EvaluateDiscreteStates, |_| Ok(())) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::EvaluateDiscreteStates, |_| Ok(())) });
             $crate::export_fmi3!(@fn fmi3UpdateDiscreteStatesTYPE,
                 fmi3UpdateDiscreteStates(c: fmi3::fmi3Instance, a: *mut fmi3::fmi3Boolean, b: *mut fmi3::fmi3Boolean, d: *mut fmi3::fmi3Boolean, e: *mut fmi3::fmi3Boolean, g: *mut fmi3::fmi3Boolean, t: *mut fmi3::fmi3Float64) -> fmi3::fmi3Status
                 { $crate::fmi3::abi::update_discrete_states::<M>(c, a, b, d, e, g, t) });
             $crate::export_fmi3!(@fn fmi3EnterContinuousTimeModeTYPE,
                 fmi3EnterContinuousTimeMode(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::EnterContinuousTimeMode, $crate::instance::Instance::<M>::enter_continuous_time_mode) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::EnterContinuousTimeMode, $crate::instance::Instance::<M>::enter_continuous_time_mode) });
             $crate::export_fmi3!(@fn fmi3CompletedIntegratorStepTYPE,
                 fmi3CompletedIntegratorStep(c: fmi3::fmi3Instance, p: fmi3::fmi3Boolean, e: *mut fmi3::fmi3Boolean, t: *mut fmi3::fmi3Boolean) -> fmi3::fmi3Status
                 { $crate::fmi3::abi::completed_integrator_step::<M>(c, p, e, t) });
@@ -320,13 +320,13 @@ macro_rules! export_fmi3 {
                 { $crate::fmi2::abi::get_nominals_of_continuous_states::<M>(c, x, n) });
             $crate::export_fmi3!(@fn fmi3GetNumberOfEventIndicatorsTYPE,
                 fmi3GetNumberOfEventIndicators(c: fmi3::fmi3Instance, n: *mut usize) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::get_number::<M>(c, $crate::instance::Func::GetNumberOfEventIndicators, n) });
+                { $crate::fmi3::abi::get_number::<M>(c, $crate::state::Func::GetNumberOfEventIndicators, n) });
             $crate::export_fmi3!(@fn fmi3GetNumberOfContinuousStatesTYPE,
                 fmi3GetNumberOfContinuousStates(c: fmi3::fmi3Instance, n: *mut usize) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::get_number::<M>(c, $crate::instance::Func::GetNumberOfContinuousStates, n) });
+                { $crate::fmi3::abi::get_number::<M>(c, $crate::state::Func::GetNumberOfContinuousStates, n) });
             $crate::export_fmi3!(@fn fmi3EnterStepModeTYPE,
                 fmi3EnterStepMode(c: fmi3::fmi3Instance) -> fmi3::fmi3Status
-                { $crate::fmi3::abi::simple::<M>(c, $crate::instance::Func::EnterStepMode, $crate::instance::Instance::<M>::enter_step_mode) });
+                { $crate::fmi3::abi::simple::<M>(c, $crate::state::Func::EnterStepMode, $crate::instance::Instance::<M>::enter_step_mode) });
             $crate::export_fmi3!(@fn fmi3GetOutputDerivativesTYPE,
                 fmi3GetOutputDerivatives(c: fmi3::fmi3Instance, vr: *const fmi3::fmi3ValueReference, nvr: usize, o: *const fmi3::fmi3Int32, v: *mut fmi3::fmi3Float64, nv: usize) -> fmi3::fmi3Status
                 { $crate::fmi3::abi::get_output_derivatives::<M>(c, vr, nvr, o, v, nv) });
