@@ -14,7 +14,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use crate::platform::{Os, Target};
+use crate::target::{Os, Target};
 use crate::Result;
 
 /// Environment variable that puts `fmu-build` in linker mode: the real linker to run.
@@ -513,15 +513,14 @@ Load command 15
     #[test]
     fn elf_check_rejects_an_extra_export_and_accepts_the_version_script() {
         let open = c_library("cc", "open.so", &["-fPIC"]);
-        let e =
-            check_binary(&tools(), &open, "", &[crate::platform::X86_64_LINUX], &F).unwrap_err();
+        let e = check_binary(&tools(), &open, "", &[crate::target::X86_64_LINUX], &F).unwrap_err();
         assert!(e.contains("helper"), "{e}");
         let dir = open.parent().unwrap();
         let script = dir.join("exports.map");
         std::fs::write(&script, export_file(Os::Linux, &F)).unwrap();
         let arg = format!("-Wl,--version-script={}", script.display());
         let closed = c_library("cc", "closed.so", &["-fPIC", &arg]);
-        check_binary(&tools(), &closed, "", &[crate::platform::X86_64_LINUX], &F).unwrap();
+        check_binary(&tools(), &closed, "", &[crate::target::X86_64_LINUX], &F).unwrap();
     }
 
     #[test]
@@ -532,7 +531,7 @@ Load command 15
             return;
         }
         let open = c_library(gcc, "open.dll", &[]);
-        let t = [crate::platform::X86_64_WINDOWS];
+        let t = [crate::target::X86_64_WINDOWS];
         let e = check_binary(&tools(), &open, "", &t, &F).unwrap_err();
         assert!(e.contains("helper"), "{e}");
         let dir = open.parent().unwrap();

@@ -27,9 +27,11 @@ mod exports;
 mod platform;
 mod resources;
 mod system;
+mod target;
 
 use fmi_layer::{check_table, documentation_html, guid, model_description_xml, Model};
-use platform::{FmiVersion, Os, Toolchain, FMI2, FMI3};
+use platform::{FmiVersion, Toolchain, FMI2, FMI3};
+use target::Os;
 
 /// The description files of one FMI version of an FMU.
 struct Variant {

@@ -13,80 +13,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::exports::{self, Tools};
+use crate::target::{Os, Target, AARCH64_DARWIN, X86_64_DARWIN, X86_64_LINUX, X86_64_WINDOWS};
 use crate::Result;
-
-/// Operating system of a target: decides the linker, the export-list syntax and the checks.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Os {
-    /// ELF shared object.
-    Linux,
-    /// PE DLL.
-    Windows,
-    /// Mach-O dylib.
-    Darwin,
-}
-
-impl Os {
-    /// File extension of a shared library.
-    pub fn extension(self) -> &'static str {
-        match self {
-            Os::Linux => "so",
-            Os::Windows => "dll",
-            Os::Darwin => "dylib",
-        }
-    }
-
-    /// Name in `FMU_PLATFORMS`.
-    pub fn key(self) -> &'static str {
-        match self {
-            Os::Linux => "linux",
-            Os::Windows => "windows",
-            Os::Darwin => "darwin",
-        }
-    }
-}
-
-/// A Rust target an FMU binary is built for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Target {
-    /// Rust target triple.
-    pub triple: &'static str,
-    /// Its operating system.
-    pub os: Os,
-    /// Mach-O architecture name (`llvm-lipo -archs`); empty elsewhere.
-    pub macho_arch: &'static str,
-    /// `MACOSX_DEPLOYMENT_TARGET`, the minimum macOS the binary claims; `None` elsewhere.
-    pub min_macos: Option<&'static str>,
-}
-
-/// x86-64 Linux (glibc).
-pub const X86_64_LINUX: Target = Target {
-    triple: "x86_64-unknown-linux-gnu",
-    os: Os::Linux,
-    macho_arch: "",
-    min_macos: None,
-};
-/// x86-64 Windows (mingw-w64).
-pub const X86_64_WINDOWS: Target = Target {
-    triple: "x86_64-pc-windows-gnu",
-    os: Os::Windows,
-    macho_arch: "",
-    min_macos: None,
-};
-/// Intel macOS, 10.12 (Sierra) and later: the oldest release Rust's std still supports.
-pub const X86_64_DARWIN: Target = Target {
-    triple: "x86_64-apple-darwin",
-    os: Os::Darwin,
-    macho_arch: "x86_64",
-    min_macos: Some("10.12"),
-};
-/// Apple-silicon macOS, 11.0 (Big Sur, the first release on arm64) and later.
-pub const AARCH64_DARWIN: Target = Target {
-    triple: "aarch64-apple-darwin",
-    os: Os::Darwin,
-    macho_arch: "arm64",
-    min_macos: Some("11.0"),
-};
 
 /// One binary in an archive: its `binaries/<dir>/` and the targets it is made of (two for a
 /// universal macOS binary).

@@ -1,4 +1,5 @@
-//! Gear geometry, stage ratios and shaft stiffness (paper eqs. 1–2 and 10–14).
+//! Gear geometry, stage ratios and shaft stiffness (paper eqs. 1–2 and 10–14), computed from
+//! [`Parameters`]: this module reads the parameters, the parameters know nothing of it.
 
 use super::params::{Parameters, SunShaftGeometry};
 
@@ -87,4 +88,14 @@ pub fn sun_shaft_stiffness(g: &SunShaftGeometry) -> f64 {
     let a1 = g.d1.powi(4) - g.d.powi(4);
     let a2 = g.d2.powi(4) - g.d.powi(4);
     std::f64::consts::PI * g.shear_modulus / 32.0 * a1 * a2 / (g.l2 * a1 + g.l1 * a2)
+}
+
+impl Parameters {
+    /// The sun-shaft stiffness in use [N·m/rad]: from the geometry (eq. 2) when set, else `k_s`.
+    pub fn sun_shaft_stiffness(&self) -> f64 {
+        match &self.sun_shaft_geometry {
+            Some(g) => sun_shaft_stiffness(g),
+            None => self.k_s,
+        }
+    }
 }

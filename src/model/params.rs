@@ -347,12 +347,4 @@ impl Parameters {
         }
         Ok(())
     }
-
-    /// The sun-shaft stiffness in use [N·m/rad]: from the geometry (eq. 2) when set, else `k_s`.
-    pub fn sun_shaft_stiffness(&self) -> f64 {
-        match &self.sun_shaft_geometry {
-            Some(g) => crate::model::geometry::sun_shaft_stiffness(g),
-            None => self.k_s,
-        }
-    }
 }
