@@ -23,7 +23,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 from . import fatigue
-from .systems import SYSTEMS, SystemSpec
+from .systems import SYSTEMS, SystemSpec, model_variables, osp_sources
 from .wind import DEFAULT_GRID
 
 
@@ -436,10 +436,58 @@ def parse_study(text: str, fmu_dir=None, origin: str = "<study>") -> Study:
         source=text,
     )
     if fmu_dir is not None:
-        from .systems import check_names
-
         check_names(study, pathlib.Path(fmu_dir))
     return study
+
+
+def check_names(study: Study, fmu_dir: pathlib.Path) -> None:
+    """Every channel and parameter of the study exists in the system's FMUs with a fitting type."""
+    osp = fmu_dir / study.system.osp
+    if not osp.is_file():
+        raise StudyError(
+            f"system.osp: {osp} missing (build the FMUs with `cargo run --release -p fmu-build`)"
+        )
+    comps = {name: model_variables(osp.parent / src) for name, src in osp_sources(osp).items()}
+
+    def lookup(path: str, field: str):
+        comp, _, var = path.partition(".")
+        if comp not in comps:
+            raise StudyError(
+                f"{field}: no component {comp!r} in {study.system.osp} "
+                f"(components: {', '.join(sorted(comps))})"
+            )
+        if var not in comps[comp]:
+            raise StudyError(f"{field}: {comp}.{var} is not a variable of {comp}")
+        return comps[comp][var]
+
+    for i, c in enumerate(study.channels):
+        _, kind = lookup(c, f"output.channels[{i}]")
+        if kind != "Real":
+            raise StudyError(
+                f"output.channels[{i}]: {c} is {kind}; only Real channels are recorded"
+            )
+    for path in study.system.wind_input.split(","):
+        lookup(path.strip(), "system.wind_input")
+    lookup(study.system.start_speed_parameter, "system.start_speed_parameter")
+    if study.system.start_pitch_parameter:
+        lookup(study.system.start_pitch_parameter, "system.start_pitch_parameter")
+    if isinstance(study.ldd["speed_factor"], str):
+        lookup(study.ldd["speed_factor"], "ldd.speed_factor")
+    for _label, params in study.variants:
+        for path, value in params:
+            causality, kind = lookup(
+                path, f"variants.{path.removeprefix(study.system.parameter_component + '.')}"
+            )
+            field = f"variants.{path}"
+            if causality != "parameter":
+                raise StudyError(f"{field}: {path} is a {causality}, not a parameter")
+            ok = {
+                "Real": not isinstance(value, bool),
+                "Integer": isinstance(value, int) and not isinstance(value, bool),
+                "Boolean": isinstance(value, bool),
+            }.get(kind, False)
+            if not ok:
+                raise StudyError(f"{field}: {path} is {kind}, got {value!r}")
 
 
 def _format_value(x) -> str:
