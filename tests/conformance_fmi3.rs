@@ -189,7 +189,7 @@ type Row = (
 ///   has no structural parameters: fmi3Error there ("no Configuration Mode").
 ///   fmi3ExitConfigurationMode is allowed only in (Re)Configuration Mode, never reached.
 /// - fmi3GetNumberOfContinuousStates / fmi3GetNumberOfEventIndicators belong to Model
-///   Exchange; a CS instance answering them (16 and 0) is an extension.
+///   Exchange (sections 3.2.1, 3.3); a CS instance refuses them.
 /// - The setters of the types without variables share the getters' states; fmi3SetString has
 ///   the states of the other setters (String variables exist in the layer).
 /// - fmi3EnterEventMode in CS needs `eventModeUsed = true` (the StepMode instance here has it
@@ -233,8 +233,8 @@ const CONTRACT: &[Row] = &[
     (F::GetEventIndicators,       &[Init, Event, Run, Term],  &[],     &[],                        &[],  OK),
     (F::GetContinuousStates,      &[Init, Event, Run, Term],  &[],     &[],                        &[],  OK),
     (F::GetNominalsOfContinuousStates, &[Init, Event, Run, Term], &[], &[],                        &[],  OK),
-    (F::GetNumberOfEventIndicators, ALL,                      &[],     &[],                        ALL,  OK),
-    (F::GetNumberOfContinuousStates, ALL,                     &[],     &[],                        ALL,  OK),
+    (F::GetNumberOfEventIndicators, ALL,                      &[],     &[],                        &[],  OK),
+    (F::GetNumberOfContinuousStates, ALL,                     &[],     &[],                        &[],  OK),
     (F::EnterStepMode,            &[],                        &[],     &[Event],                   &[],  OK),
     (F::GetOutputDerivatives,     &[],                        &[],     &[Run, Term],               &[],  OK),
     (F::DoStep,                   &[],                        &[],     &[Run],                     &[],  OK),
@@ -1141,6 +1141,129 @@ fn model_exchange_nan_states_and_wrong_counts_are_refused() {
     }
     assert_eq!(f.blob().unwrap(), before);
     let _ = DISCARD;
+}
+
+/// `fmi3CompletedIntegratorStep` on a live instance, its out-flags checked.
+fn completed_step(f: &Fmu3) -> u32 {
+    let (mut enter, mut term) = (true, true);
+    // SAFETY: live instance, both out-pointers writable.
+    let s = unsafe { (f.api.completed_integrator_step)(f.c, true, &mut enter, &mut term) };
+    assert!(!enter && !term, "no event, no termination");
+    s
+}
+
+/// FMI 3.0 `fmi3SetTime` (section 3.2.1): the time must not be below startTime, the time of
+/// the second-last `fmi3CompletedIntegratorStep`, or the time of the last `fmi3EnterEventMode`;
+/// an FMU state taken before an event carries the bounds of its own time.
+#[test]
+fn set_time_keeps_the_bounds_of_the_standard() {
+    let f = new(Kind3::Me);
+    assert_eq!(f.enter_init(0.0), OK);
+    assert_eq!(f.set_f64(&[vr3::Q1, vr3::Q2], &RATED), OK);
+    assert_eq!(f.exit_init(), OK);
+    assert_eq!(f.set_time(-1.0), ERROR, "below startTime");
+    assert!(f.rec.take().iter().any(|m| m.text.contains("startTime")));
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (f.api.enter_continuous_time_mode)(f.c) }, OK);
+    for t in [1e-3, 2e-3] {
+        assert_eq!(f.set_time(t), OK);
+        assert_eq!(completed_step(&f), OK);
+    }
+    // Completed steps at 1 ms and 2 ms: an integrator may go back to 1 ms, not before it.
+    assert_eq!(f.set_time(1.5e-3), OK);
+    assert_eq!(f.set_time(1e-3), OK);
+    assert_eq!(
+        f.set_time(0.999e-3),
+        ERROR,
+        "below the second-last completed step"
+    );
+    assert!(f
+        .rec
+        .take()
+        .iter()
+        .any(|m| m.text.contains("second-last fmi3CompletedIntegratorStep")));
+    assert_eq!(f.set_time(1.5e-3), OK);
+    let before_event = f.blob().unwrap();
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (f.api.enter_event_mode)(f.c) }, OK);
+    assert_eq!(f.set_time(1.2e-3), ERROR, "below the last event");
+    assert!(f
+        .rec
+        .take()
+        .iter()
+        .any(|m| m.text.contains("last fmi3EnterEventMode")));
+    assert_eq!(f.set_time(1.5e-3), OK);
+    // The serialized state taken before the event restores the bounds of that moment.
+    let s = f.deserialize(&before_event).unwrap();
+    assert_eq!(f.set_state(s), OK);
+    assert_eq!(f.free_state(s), OK);
+    assert_eq!(f.set_time(1.2e-3), OK, "{:?}", f.rec.take());
+    assert_eq!(f.set_time(0.5e-3), ERROR);
+    f.assert_clean();
+}
+
+/// A version-1 serialized state (written before the event and integrator-step times were
+/// kept) is still read: the same blob without those 24 bytes, version 1, its length and
+/// checksum fixed, restores the same outputs.
+#[test]
+fn a_version_1_serialized_state_is_read() {
+    let f = in_state(false, Run);
+    let v2 = f.blob().unwrap();
+    let y = f.get_f64(&vr3::OUTPUTS).unwrap();
+    assert_eq!(u32::from_le_bytes(v2[8..12].try_into().unwrap()), 2);
+    let guid_len = u32::from_le_bytes(v2[12..16].try_into().unwrap()) as usize;
+    let layer = 16 + guid_len + 8; // state byte
+    let times = layer + 1 + 8 + 8 + 1 + 8 + 1; // after the last-step status byte
+    let mut v1 = v2[..times].to_vec();
+    v1.extend_from_slice(&v2[times + 24..]);
+    v1[8..12].copy_from_slice(&1u32.to_le_bytes());
+    let payload = (v1.len() - layer - 8) as u64;
+    v1[layer - 8..layer].copy_from_slice(&payload.to_le_bytes());
+    fmi3h::fix_checksum3(&mut v1);
+    let g = in_state(false, Run);
+    assert_eq!(g.step(1e-3, 0.05).0, OK);
+    let s = g.deserialize(&v1).expect("a version-1 state is read");
+    assert_eq!(g.set_state(s), OK);
+    assert_eq!(g.free_state(s), OK);
+    assert_eq!(g.get_f64(&vr3::OUTPUTS).unwrap(), y);
+    assert_eq!(g.step(1e-3, 1e-3).0, OK, "{:?}", g.rec.take());
+    // An unknown version is refused with a message naming the versions read.
+    let mut v9 = v2.clone();
+    v9[8..12].copy_from_slice(&9u32.to_le_bytes());
+    fmi3h::fix_checksum3(&mut v9);
+    assert_eq!(g.deserialize(&v9).map(|_| ()), Err(ERROR));
+    assert!(g
+        .rec
+        .take()
+        .iter()
+        .any(|m| m.text.contains("format version 9") && m.text.contains("versions 1 and 2")));
+}
+
+/// A value outside its variable's min/max is `fmi3Discard` (FMI 3.0 section 2.2.3: "examples
+/// for usage of fmi3Discard are handling of min/max violation"): nothing changes and the run
+/// goes on. NaN stays an illegal argument (fmi3Error).
+#[test]
+fn a_value_beyond_its_bounds_is_discarded() {
+    let f = in_state(false, Run);
+    let before = f.blob().unwrap();
+    assert_eq!(
+        f.set_f64(&[vr3::Q1], &[2e12]),
+        DISCARD,
+        "Q1 above its max of 1e12 N.m"
+    );
+    assert!(f
+        .rec
+        .take()
+        .iter()
+        .any(|m| m.status == DISCARD && m.text.contains("above its maximum")));
+    assert_eq!(f.set_f64(&[vr3::Q1, vr3::Q2], &[-2e12, 1.0]), DISCARD);
+    // An illegal argument anywhere in the call is an error, even after a value out of bounds.
+    assert_eq!(f.set_f64(&[vr3::Q1, 9999], &[2e12, 1.0]), ERROR);
+    assert_eq!(f.set_f64(&[vr3::Q1, vr3::Q2], &[2e12, f64::NAN]), ERROR);
+    f.rec.take();
+    assert_eq!(f.blob().unwrap(), before, "nothing changed");
+    assert_eq!(f.step(1e-3, 1e-3).0, OK);
+    f.assert_clean();
 }
 
 trait SetTime {

@@ -1,6 +1,6 @@
 //! The C boundary both ABI fronts share, each concern written once: [`guard`] (`catch_unwind`:
-//! a panic becomes an error status, the instance goes to state `Error`), [`with_instance`] (NULL
-//! instance, state mask, body, one log message per rejected call) and the pointer checks
+//! a panic becomes an error status, the instance enters its error state), [`with_instance`]
+//! (NULL instance, state mask, body, one log message per rejected call) and the pointer checks
 //! ([`slice()`], [`slice_mut`], [`out_ref`], [`c_str`]; a NULL array is accepted only for length 0).
 //! FMI 2.0's `fmi2Component` and FMI 3.0's `fmi3Instance` are both `void*`, and both versions'
 //! status enums have the same values, so nothing here depends on the version.
@@ -41,7 +41,8 @@ unsafe fn instance_mut<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Instance<
 
 /// The boundary of every function that acts on an instance: NULL component → `fmi2Error`
 /// (there is no logger to tell); state mask; `body`; any error is logged once with the
-/// function's name; a panic puts the instance in state `Error`.
+/// function's name; a panic puts the instance in the error state of its interface
+/// ([`crate::state::Interface::error_state`]).
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by an instantiate function of the same model and not
@@ -69,9 +70,10 @@ pub unsafe fn with_instance<M: Model>(
     let result = match result {
         Ok(r) => r,
         Err(panic) => {
-            inst.poison();
+            inst.enter_error_state();
             Err(FmiError::error(format!(
-                "internal error (panic): {panic}; the instance is now in state Error"
+                "internal error (panic): {panic}; the instance is now in state {:?}",
+                inst.state()
             )))
         }
     };

@@ -3,6 +3,15 @@
 //! states ([`FmiState`]), the functions that act on an instance ([`Func`]) and, for each
 //! function and interface, the mask of the states it may be called in ([`Func::mask_in`]),
 //! each taken from the standard's table.
+//!
+//! # The error state
+//! Both standards end a run on an error: FMI 2.0 (section 2.1.3, `fmi2Error`: "the simulation
+//! cannot be continued with this FMU instance"; its state machines reach state *Error*) and
+//! FMI 3.0 (section 2.3.1: "if any function called in super state FMU State Settable returns
+//! fmi3Error, the FMU enters state Terminated"; FMI 3.0 has no Error state).
+//! [`Interface::error_state`] names the state of each version. The layer enters it after a
+//! caught panic; a call it refuses leaves the instance in the state it was in, which is more
+//! lenient than both standards (`docs/conformance.md`).
 
 /// Which FMI version and interface type an instance was created for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,6 +34,15 @@ impl Interface {
     /// Whether this is an FMI 3.0 interface.
     pub fn is_fmi3(self) -> bool {
         matches!(self, Interface::Fmi3Cs | Interface::Fmi3Me)
+    }
+    /// The error state of this interface: FMI 2.0's Error state (sections 3.2.3 and 4.2.4),
+    /// FMI 3.0's Terminated (section 2.3.1).
+    pub fn error_state(self) -> FmiState {
+        if self.is_fmi3() {
+            FmiState::Terminated
+        } else {
+            FmiState::Error
+        }
     }
     /// The interface's name in log messages.
     pub fn name(self) -> &'static str {
@@ -58,10 +76,11 @@ pub enum FmiState {
     StepCanceled,
     /// After `fmi2Terminate`.
     Terminated,
-    /// After a model error in `fmi2DoStep` or a caught panic.
+    /// FMI 2.0: after a caught panic. FMI 3.0 has no such state: its instances enter
+    /// `Terminated` instead ([`Interface::error_state`]).
     Error,
     /// Not recoverable (never entered: instances are independent, so a failing instance is
-    /// put in `Error`).
+    /// put in its error state).
     Fatal,
     /// Model Exchange (and FMI 3.0 Co-Simulation with `eventModeUsed`): Event Mode.
     EventMode,
@@ -135,15 +154,15 @@ pub(crate) const READABLE: u32 = INSTANTIATED
 
 /// The states an instance of `iface` can be in after instantiation (and so the states an FMU
 /// state snapshot of it can claim): StepCanceled is never entered (steps are synchronous), so a
-/// serialized state claiming it is forged and rejected; a Co-Simulation state restored into a
+/// serialized state claiming it is forged and rejected, and so is an FMI 3.0 state claiming
+/// Error (FMI 3.0 has none); a Co-Simulation state restored into a
 /// Model Exchange instance, or the reverse, is rejected too.
 pub(crate) fn reachable(iface: Interface) -> u32 {
     match iface {
         Interface::Fmi2Cs => INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR,
-        Interface::Fmi3Cs => INSTANTIATED | INIT | EVENT | STEP_COMPLETE | TERMINATED | ERROR,
-        Interface::Fmi2Me | Interface::Fmi3Me => {
-            INSTANTIATED | INIT | EVENT | CONT | TERMINATED | ERROR
-        }
+        Interface::Fmi3Cs => INSTANTIATED | INIT | EVENT | STEP_COMPLETE | TERMINATED,
+        Interface::Fmi2Me => INSTANTIATED | INIT | EVENT | CONT | TERMINATED | ERROR,
+        Interface::Fmi3Me => INSTANTIATED | INIT | EVENT | CONT | TERMINATED,
     }
 }
 
@@ -483,9 +502,7 @@ impl Func {
             | Func::SerializedFMUstateSize
             | Func::SerializeFMUstate
             | Func::DeSerializeFMUstate => readable,
-            Func::GetNumberOfContinuousStates
-            | Func::GetNumberOfEventIndicators
-            | Func::GetVariableDependencies => ALIVE,
+            Func::GetVariableDependencies => ALIVE,
             Func::GetDirectionalDerivative | Func::GetAdjointDerivative => {
                 INIT | EVENT | CONT | STEP_COMPLETE | TERMINATED
             }
@@ -514,6 +531,9 @@ impl Func {
                 // FMI 3.0 (unlike FMI 2.0): Initialization, Event and Continuous-Time Mode and
                 // Terminated, as for the states themselves.
                 Func::GetNominalsOfContinuousStates => INIT | EVENT | CONT | TERMINATED,
+                // Sections 3.2.1 and 3.3: Model Exchange only (a Co-Simulation instance has no
+                // continuous states or event indicators for the importer).
+                Func::GetNumberOfContinuousStates | Func::GetNumberOfEventIndicators => ALIVE,
                 _ => 0,
             }
         } else {

@@ -632,12 +632,12 @@ pub unsafe fn completed_integrator_step<M: Model>(
 ) -> fmi2Status {
     // SAFETY: contract of this function.
     unsafe {
-        with_instance::<M>(c, Func::CompletedIntegratorStep, |_| {
+        with_instance::<M>(c, Func::CompletedIntegratorStep, |inst| {
             let enter = out_ref(enter_event_mode, "enterEventMode")?;
             let terminate = out_ref(terminate_simulation, "terminateSimulation")?;
             *enter = 0;
             *terminate = 0;
-            Ok(())
+            inst.completed_integrator_step()
         })
     }
 }

@@ -569,10 +569,10 @@ pub unsafe fn completed_integrator_step<M: Model>(
 ) -> fmi3Status {
     // SAFETY: contract of this function.
     unsafe {
-        with_instance::<M>(c, Func::CompletedIntegratorStep, |_| {
+        with_instance::<M>(c, Func::CompletedIntegratorStep, |inst| {
             *out_ref(enter_event_mode, "enterEventMode")? = false;
             *out_ref(terminate_simulation, "terminateSimulation")? = false;
-            Ok(())
+            inst.completed_integrator_step()
         })
     }
 }

@@ -29,6 +29,14 @@ impl<M: Model> Instance<M> {
             ));
         }
         self.layer.state = FmiState::EventMode;
+        self.layer.event_time = self.layer.time;
+        Ok(())
+    }
+
+    /// `fmi2CompletedIntegratorStep` / `fmi3CompletedIntegratorStep`: the model never asks for
+    /// an event or for the simulation to end; the time is kept for [`Instance::set_time`].
+    pub fn completed_integrator_step(&mut self) -> FmiResult {
+        self.layer.completed = [self.layer.completed[1], self.layer.time];
         Ok(())
     }
 
@@ -50,11 +58,30 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2SetTime` / `fmi3SetTime`: any finite time (an integrator may step back after
-    /// rejecting a step).
+    /// `fmi2SetTime` / `fmi3SetTime`: a finite time. FMI 2.0 allows any (an integrator may step
+    /// back after rejecting a step). FMI 3.0 (`fmi3SetTime`, section 3.2.1) allows no time below
+    /// startTime, the time of the second-last `fmi3CompletedIntegratorStep` or that of the last
+    /// `fmi3EnterEventMode`: a rejected step goes back no further than the last completed one.
     pub fn set_time(&mut self, t: f64) -> FmiResult {
         if !t.is_finite() {
             return Err(FmiError::error(format!("time = {t} s is not finite")));
+        }
+        if self.iface.is_fmi3() {
+            let l = &self.layer;
+            for (floor, what) in [
+                (l.start_time, "startTime"),
+                (
+                    l.completed[0],
+                    "the time of the second-last fmi3CompletedIntegratorStep",
+                ),
+                (l.event_time, "the time of the last fmi3EnterEventMode"),
+            ] {
+                if t < floor {
+                    return Err(FmiError::error(format!(
+                        "time = {t:e} s is below {what} = {floor:e} s (FMI 3.0 fmi3SetTime)"
+                    )));
+                }
+            }
         }
         self.model.set_time(t)?;
         self.layer.time = t;

@@ -12,7 +12,9 @@
 //! # Behaviour
 //! - Every function has a mask of the states it may be called in ([`Func::mask`]); a call in any
 //!   other state is rejected with `fmi2Error` and changes nothing.
-//! - A rejected `fmi2Set*` call with several values changes none of them.
+//! - A rejected `fmi2Set*` call with several values changes none of them. A value outside its
+//!   variable's min/max is `fmi3Discard` in FMI 3.0 (section 2.2.3 names min/max violations as
+//!   the use of `fmi3Discard`) and `fmi2Error` in FMI 2.0.
 //! - String values are UTF-8 without NUL bytes, at most
 //!   [`STRING_MAX_BYTES`](crate::table::STRING_MAX_BYTES) long; a NULL string, invalid UTF-8 or
 //!   a longer value is refused with a message naming the variable.
@@ -25,9 +27,12 @@
 //!   communication point, unchanged.
 //! - A model `Discard` from `do_step` returns `fmi2Discard` and moves to `StepFailed` (the
 //!   model's values stay those of the last communication point; `fmi2GetBooleanStatus(
-//!   fmi2Terminated)` is false, the importer may reset, restore a state or terminate). A model
-//!   `Error` from `do_step` and a caught panic move to `Error`, from which only getters, state
-//!   restore, `fmi2Reset` and `fmi2FreeInstance` are allowed.
+//!   fmi2Terminated)` is false, the importer may reset, restore a state or terminate); FMI 3.0
+//!   has no StepFailed, so there the instance stays in Step Mode. A caught panic moves the
+//!   instance to its error state ([`Interface::error_state`]), from which only getters, state
+//!   restore, reset and free are allowed.
+//! - FMI 3.0 `fmi3SetTime` refuses a time below startTime, the second-last
+//!   `fmi3CompletedIntegratorStep` or the last `fmi3EnterEventMode` (section 3.2.1).
 //!
 //! # Files
 //! - here: the instance, its life cycle (instantiate, initialization, terminate, reset) and
@@ -71,6 +76,11 @@ struct LayerState {
     start_time: f64,
     stop_time: Option<f64>,
     last_step: Status,
+    /// Model Exchange: the time of the last `EnterEventMode` (`f64::MIN` before the first).
+    event_time: f64,
+    /// Model Exchange: the times of the second-last and the last `CompletedIntegratorStep`
+    /// (`f64::MIN` before them). With `event_time` and `start_time` they bound FMI 3.0's `fmi3SetTime`.
+    completed: [f64; 2],
 }
 
 /// One instance of model `M` with the FMI layer's state.
@@ -137,6 +147,8 @@ impl<M: Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             last_step: Status::Ok,
+            event_time: f64::MIN,
+            completed: [f64::MIN; 2],
         }
     }
 
@@ -238,9 +250,10 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Put the instance in state `Error` (after a caught panic).
-    pub fn poison(&mut self) {
-        self.layer.state = FmiState::Error;
+    /// Enter the error state of the interface ([`Interface::error_state`]): after a caught
+    /// panic.
+    pub fn enter_error_state(&mut self) {
+        self.layer.state = self.iface.error_state();
     }
 
     /// `fmi2SetDebugLogging`: switch the listed categories (all when `categories` is empty)

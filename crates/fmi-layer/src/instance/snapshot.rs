@@ -17,11 +17,15 @@ pub struct Snapshot<M: Model> {
 
 /// Magic bytes at the start of a serialized FMU state.
 pub const STATE_MAGIC: [u8; 8] = *b"FMI2SLV\0";
-/// Version of the serialized FMU state format.
-pub const STATE_FORMAT_VERSION: u32 = 1;
-/// Size of the layer fields in a serialized state: state u8, time f64, start time f64,
+/// Version of the serialized FMU state format this layer writes. Version 1 (without the
+/// event and integrator-step times) is still read.
+pub const STATE_FORMAT_VERSION: u32 = 2;
+/// Size of the layer fields of a version-1 state: state u8, time f64, start time f64,
 /// stop-time-defined u8, stop time f64, last step status u8.
-const LAYER_BYTES: usize = 1 + 8 + 8 + 1 + 8 + 1;
+const LAYER_BYTES_V1: usize = 1 + 8 + 8 + 1 + 8 + 1;
+/// Size of the layer fields of a version-2 state: version 1's, then the time of the last
+/// `EnterEventMode` f64 and those of the second-last and last `CompletedIntegratorStep` f64.
+const LAYER_BYTES: usize = LAYER_BYTES_V1 + 3 * 8;
 
 impl<M: Model> Instance<M> {
     // ---- FMU states -----------------------------------------------------------------
@@ -129,6 +133,9 @@ pub fn serialize_snapshot<M: Model>(guid: &str, s: &Snapshot<M>) -> Vec<u8> {
     w.bool(l.stop_time.is_some());
     w.f64(l.stop_time.unwrap_or(0.0));
     w.u8(status_code(l.last_step));
+    w.f64(l.event_time);
+    w.f64(l.completed[0]);
+    w.f64(l.completed[1]);
     w.bytes(&model);
     let sum = fnv1a_64(&w.0);
     w.u64(sum);
@@ -161,11 +168,15 @@ fn parse_snapshot<M: Model>(
         return Err("not a serialized FMU state of this FMU (wrong magic bytes)".into());
     }
     let version = r.u32("format version")?;
-    if version != STATE_FORMAT_VERSION {
-        return Err(format!(
-            "serialized FMU state has format version {version}, this FMU reads version {STATE_FORMAT_VERSION}"
-        ));
-    }
+    let layer_bytes = match version {
+        1 => LAYER_BYTES_V1,
+        STATE_FORMAT_VERSION => LAYER_BYTES,
+        _ => {
+            return Err(format!(
+                "serialized FMU state has format version {version}, this FMU reads versions 1 and {STATE_FORMAT_VERSION}"
+            ))
+        }
+    };
     let guid_len = r.u32("GUID length")? as usize;
     let their = r.bytes(guid_len, "GUID")?;
     if their != guid.as_bytes() {
@@ -193,12 +204,17 @@ fn parse_snapshot<M: Model>(
         return Err("serialized FMU state is corrupted (checksum mismatch)".into());
     }
     let payload_len = payload_len as usize;
-    if payload_len < LAYER_BYTES {
+    if payload_len < layer_bytes {
         return Err(format!(
             "serialized FMU state payload of {payload_len} bytes is too short"
         ));
     }
-    let code = r.u8("state")?;
+    let mut code = r.u8("state")?;
+    if version == 1 && iface.is_fmi3() && code == FmiState::Error.code() {
+        // Version 1 put an FMI 3.0 instance in Error after a panic; FMI 3.0 has no such
+        // state, and its error state is Terminated.
+        code = FmiState::Terminated.code();
+    }
     let state = FmiState::from_code(code)
         .filter(|s| s.bit() & reachable(iface) != 0)
         .ok_or_else(|| format!("serialized FMU state has an invalid state code {code}"))?;
@@ -209,7 +225,19 @@ fn parse_snapshot<M: Model>(
     let last = r.u8("last step status")?;
     let last_step = status_from_code(last)
         .ok_or_else(|| format!("serialized FMU state has an invalid status code {last}"))?;
-    let model_bytes = r.bytes(payload_len - LAYER_BYTES, "model state")?;
+    let (event_time, completed) = if version == 1 {
+        (f64::MIN, [f64::MIN; 2])
+    } else {
+        let event = r.f64("event time")?;
+        (
+            event,
+            [
+                r.f64("integrator step time")?,
+                r.f64("integrator step time")?,
+            ],
+        )
+    };
+    let model_bytes = r.bytes(payload_len - layer_bytes, "model state")?;
     let model =
         M::deserialize(model_bytes).map_err(|e| format!("model state rejected: {}", e.message))?;
     Ok(Snapshot {
@@ -220,6 +248,8 @@ fn parse_snapshot<M: Model>(
             start_time,
             stop_time: stop_defined.then_some(stop),
             last_step,
+            event_time,
+            completed,
         },
     })
 }

@@ -344,7 +344,7 @@ impl<M: Model> Instance<M> {
         {
             // The list was accepted before in this state: only the values are new.
             if !v.values_in_bounds(values) {
-                Self::check_real_values(&v.rows[..v.len], values)?;
+                self.check_real_values(&v.rows[..v.len], values)?;
             }
             if v.slotted && v.only_inputs {
                 return Ok(self.model.set_input_slots(vrs, &v.slots[..v.len], values)?);
@@ -357,7 +357,12 @@ impl<M: Model> Instance<M> {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.lookup_typed(vr, VarType::Real)?;
             self.check_settable(v)?;
-            Self::check_real_value(v, x)?;
+            check_finite(v, x)?;
+        }
+        // Bounds after every other check: an illegal argument anywhere in the call is an
+        // error, even when an earlier value is only out of its bounds (a discard in FMI 3.0).
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.check_real_bounds(self.lookup(vr)?, x)?;
         }
         let verdict = Verdict::new::<M>(state, vrs, &self.index);
         self.set_verdict = verdict;
@@ -377,59 +382,74 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// [`Instance::check_real_value`] of every value, the variables given by their table rows:
-    /// the first value refused, with its message.
+    /// The checks of [`check_finite`] and [`Instance::check_real_bounds`] on every value, the
+    /// variables given by their table rows: the first value refused, with its message (a value
+    /// that is not finite before one out of bounds).
     #[cold]
-    fn check_real_values(rows: &[u32], values: &[f64]) -> FmiResult {
+    fn check_real_values(&self, rows: &[u32], values: &[f64]) -> FmiResult {
         let vars = M::variables();
         for (&row, &x) in rows.iter().zip(values) {
-            Self::check_real_value(&vars[row as usize], x)?;
+            check_finite(&vars[row as usize], x)?;
+        }
+        for (&row, &x) in rows.iter().zip(values) {
+            self.check_real_bounds(&vars[row as usize], x)?;
         }
         Ok(())
     }
 
-    /// A Real value for variable `v`: finite and within the table's min/max.
-    fn check_real_value(v: &Variable, x: f64) -> FmiResult {
-        {
-            if !x.is_finite() {
-                return Err(FmiError::error(format!("{} = {x} is not finite", v.name)));
-            }
-            if let Kind::Real { min, max, unit, .. } = v.kind {
-                // Formatted only for the message: this check runs on every communication step.
-                let unit = || unit.map(|u| format!(" {u}")).unwrap_or_default();
-                if let Some(min) = min {
-                    if x < min {
-                        let unit = unit();
-                        return Err(FmiError::error(format!(
-                            "{} = {x}{unit} is below its minimum {min}{unit}",
-                            v.name
-                        )));
-                    }
+    /// A Real value for variable `v` within the table's min/max (see
+    /// [`Instance::out_of_bounds`]).
+    fn check_real_bounds(&self, v: &Variable, x: f64) -> FmiResult {
+        if let Kind::Real { min, max, unit, .. } = v.kind {
+            // Formatted only for the message: this check runs on every communication step.
+            let unit = || unit.map(|u| format!(" {u}")).unwrap_or_default();
+            if let Some(min) = min {
+                if x < min {
+                    let unit = unit();
+                    return Err(self.out_of_bounds(format!(
+                        "{} = {x}{unit} is below its minimum {min}{unit}",
+                        v.name
+                    )));
                 }
-                if let Some(max) = max {
-                    if x > max {
-                        let unit = unit();
-                        return Err(FmiError::error(format!(
-                            "{} = {x}{unit} is above its maximum {max}{unit}",
-                            v.name
-                        )));
-                    }
+            }
+            if let Some(max) = max {
+                if x > max {
+                    let unit = unit();
+                    return Err(self.out_of_bounds(format!(
+                        "{} = {x}{unit} is above its maximum {max}{unit}",
+                        v.name
+                    )));
                 }
             }
         }
         Ok(())
+    }
+
+    /// A value outside its variable's min/max, refused with nothing changed. FMI 3.0 gives this
+    /// case to `fmi3Discard` (section 2.2.3: "examples for usage of fmi3Discard are handling of
+    /// min/max violation"), so the run may go on; FMI 2.0 gives `fmi2Discard` no role in setting
+    /// values (section 2.1.3), so there it is `fmi2Error` and the instance enters state Error.
+    #[cold]
+    fn out_of_bounds(&self, message: String) -> FmiError {
+        if self.iface.is_fmi3() {
+            FmiError::discard(message)
+        } else {
+            FmiError::error(message)
+        }
     }
 
     /// `fmi2SetInteger`.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
         Self::check_pairs(vrs, values)?;
+        for &vr in vrs {
+            self.check_settable(self.lookup_typed(vr, VarType::Integer)?)?;
+        }
         for (&vr, &x) in vrs.iter().zip(values) {
-            let v = self.lookup_typed(vr, VarType::Integer)?;
-            self.check_settable(v)?;
+            let v = self.lookup(vr)?;
             if let Kind::Integer { min, max, .. } = v.kind {
                 if let Some(min) = min {
                     if x < min {
-                        return Err(FmiError::error(format!(
+                        return Err(self.out_of_bounds(format!(
                             "{} = {x} is below its minimum {min}",
                             v.name
                         )));
@@ -437,7 +457,7 @@ impl<M: Model> Instance<M> {
                 }
                 if let Some(max) = max {
                     if x > max {
-                        return Err(FmiError::error(format!(
+                        return Err(self.out_of_bounds(format!(
                             "{} = {x} is above its maximum {max}",
                             v.name
                         )));
@@ -555,4 +575,12 @@ pub(super) fn with_name(v: &Variable, e: ModelError) -> FmiError {
         e.message = format!("{}: {}", v.name, e.message);
     }
     e
+}
+
+/// A Real value for variable `v` is finite (NaN and infinities are illegal arguments).
+fn check_finite(v: &Variable, x: f64) -> FmiResult {
+    if !x.is_finite() {
+        return Err(FmiError::error(format!("{} = {x} is not finite", v.name)));
+    }
+    Ok(())
 }

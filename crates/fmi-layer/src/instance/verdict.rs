@@ -140,7 +140,7 @@ impl Verdict {
     }
 
     /// Whether every value is finite and within its bounds (what
-    /// [`Instance::check_real_value`] accepts), without a branch per value.
+    /// the setter's value checks accept), without a branch per value.
     #[inline]
     pub(super) fn values_in_bounds(&self, values: &[f64]) -> bool {
         values
