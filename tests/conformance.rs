@@ -8,17 +8,20 @@
 //! the Modelica Association's Reference FMUs and fmusdk), not from the code. Every row is driven
 //! through every reachable state by [`in_state`] on a fresh instance; a call outside its states
 //! must return `fmi2Error`, log the function name and the reason through the importer's logger,
-//! leave the instance byte-for-byte unchanged (its serialized FMU state), and leave it usable
-//! (reset, initialize, step or evaluate the derivatives).
+//! put the instance in state Error (section 2.1.3: "the simulation cannot be continued with
+//! this FMU instance") with nothing else changed (its serialized FMU state is the one before
+//! with the state byte set to Error), and leave it usable after `fmi2Reset` (initialize, step
+//! or evaluate the derivatives).
 //!
-//! Reachable Co-Simulation states: Instantiated, InitializationMode, StepComplete, Terminated by
-//! calls; StepFailed and Error by restoring an FMU state serialized in those states (Gearbox
-//! itself never fails a step: every argument error is rejected before the step starts).
-//! StepInProgress and StepCanceled do not exist for this FMU (steps are synchronous).
+//! Reachable Co-Simulation states: Instantiated, InitializationMode, StepComplete, Terminated
+//! and Error (after an `fmi2DoStep` at the wrong communication point) by calls; StepFailed by
+//! restoring an FMU state serialized in it (Gearbox itself never fails a step: every argument
+//! error is rejected before the step starts). StepInProgress and StepCanceled do not exist for
+//! this FMU (steps are synchronous).
 //!
 //! Reachable Model Exchange states: Instantiated, InitializationMode, EventMode (after
-//! fmi2ExitInitializationMode), ContinuousTimeMode, Terminated by calls; Error by restoring a
-//! patched FMU state.
+//! fmi2ExitInitializationMode), ContinuousTimeMode, Terminated, and Error (after an
+//! `fmi2SetTime` of NaN), by calls.
 
 #[path = "../fuzz/common/harness.rs"]
 mod harness;
@@ -307,7 +310,7 @@ fn in_state(iface: Iface, state: St) -> Fmu {
                 assert_eq!(me::fmi2SetTime(f.c, 1e-3), OK);
             },
             Terminated => assert_eq!(unsafe { (f.api.terminate)(f.c) }, OK),
-            Error => force_state(&f, Error),
+            Error => assert_eq!(unsafe { me::fmi2SetTime(f.c, f64::NAN) }, ERROR),
             _ => unreachable!("{state:?} is not a Model Exchange state"),
         }
         return f;
@@ -316,7 +319,8 @@ fn in_state(iface: Iface, state: St) -> Fmu {
     match state {
         StepComplete => {}
         Terminated => assert_eq!(unsafe { (f.api.terminate)(f.c) }, OK),
-        StepFailed | Error => force_state(&f, state),
+        Error => assert_eq!(f.step(5.0, 1e-3), ERROR, "a step at the wrong time"),
+        StepFailed => force_state(&f, state),
         _ => unreachable!("{state:?} is not a Co-Simulation state"),
     }
     f
@@ -646,10 +650,12 @@ fn check_matrix(iface: Iface, table: &[(F, &[St], &[St], u32)], states: &[St]) -
                     "{ctx} must be rejected: {:?}",
                     f.rec.messages()
                 );
+                // FMI 2.0 section 2.1.3 and the state machines of sections 3.2.3 and 4.2.4:
+                // an fmi2Error return puts the instance in state Error; nothing else changes.
                 assert_eq!(
                     f.blob().unwrap(),
-                    before,
-                    "{ctx}: a rejected call changed the instance"
+                    harness::patch_state_code(&before, state_code(Error)),
+                    "{ctx}: a rejected call must leave the instance in state Error, unchanged otherwise"
                 );
                 let msgs = f.rec.messages();
                 assert!(
@@ -814,6 +820,9 @@ fn instantiate_rejects_bad_arguments_with_a_message() {
             ERROR,
             "rejected without a logger, no crash"
         );
+        // The error left the instance in state Error; fmi2Reset brings it back to Instantiated.
+        assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), ERROR);
+        assert_eq!((api.reset)(c), OK);
         assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!((api.enter_initialization_mode)(c), OK);
         assert_eq!((api.exit_initialization_mode)(c), OK);
@@ -828,91 +837,133 @@ fn null_arrays_with_zero_and_nonzero_length() {
     let f = in_state(Iface::Cs, StepComplete);
     let (a, c) = (f.api, f.c);
     let before = f.blob().unwrap();
+    let saved = f.get_state().unwrap();
+    // Each refused call puts the instance in state Error (FMI 2.0 section 2.1.3); the restore
+    // of the state taken before lets the next call meet the same instance.
+    let r = |status: u32| -> u32 {
+        if status == ERROR {
+            f.resume(saved);
+        }
+        status
+    };
     unsafe {
         for n in [0usize, 1, 3] {
             let want = if n == 0 { OK } else { ERROR };
             let got = [
-                (a.get_real)(c, null(), n, nullm()),
-                (a.get_integer)(c, null(), n, nullm()),
-                (a.get_boolean)(c, null(), n, nullm()),
-                (a.get_string)(c, null(), n, nullm()),
-                (a.set_real)(c, null(), n, null()),
-                (a.set_integer)(c, null(), n, null()),
-                (a.set_boolean)(c, null(), n, null()),
-                (a.set_string)(c, null(), n, null()),
-                (a.set_real_input_derivatives)(c, null(), n, null(), null()),
-                (a.get_real_output_derivatives)(c, null(), n, null(), nullm()),
-                (a.set_debug_logging)(c, 1, n, null()),
+                r((a.get_real)(c, null(), n, nullm())),
+                r((a.get_integer)(c, null(), n, nullm())),
+                r((a.get_boolean)(c, null(), n, nullm())),
+                r((a.get_string)(c, null(), n, nullm())),
+                r((a.set_real)(c, null(), n, null())),
+                r((a.set_integer)(c, null(), n, null())),
+                r((a.set_boolean)(c, null(), n, null())),
+                r((a.set_string)(c, null(), n, null())),
+                r((a.set_real_input_derivatives)(c, null(), n, null(), null())),
+                r((a.get_real_output_derivatives)(
+                    c,
+                    null(),
+                    n,
+                    null(),
+                    nullm(),
+                )),
+                r((a.set_debug_logging)(c, 1, n, null())),
             ];
             assert!(got.iter().all(|&s| s == want), "nvr = {n}: {got:?}");
             // valid vr array, NULL values
             let vrs = [vr::Q1, vr::Q2, vr::M];
             if n > 0 {
                 let got = [
-                    (a.get_real)(c, vrs.as_ptr(), n, nullm()),
-                    (a.set_real)(c, vrs.as_ptr(), n, null()),
-                    (a.set_real_input_derivatives)(c, vrs.as_ptr(), n, [1, 1, 1].as_ptr(), null()),
-                    (a.set_real_input_derivatives)(c, vrs.as_ptr(), n, null(), [0.0; 3].as_ptr()),
-                    (a.get_real_output_derivatives)(
+                    r((a.get_real)(c, vrs.as_ptr(), n, nullm())),
+                    r((a.set_real)(c, vrs.as_ptr(), n, null())),
+                    r((a.set_real_input_derivatives)(
+                        c,
+                        vrs.as_ptr(),
+                        n,
+                        [1, 1, 1].as_ptr(),
+                        null(),
+                    )),
+                    r((a.set_real_input_derivatives)(
+                        c,
+                        vrs.as_ptr(),
+                        n,
+                        null(),
+                        [0.0; 3].as_ptr(),
+                    )),
+                    r((a.get_real_output_derivatives)(
                         c,
                         vrs.as_ptr(),
                         n,
                         null(),
                         [0.0; 3].as_mut_ptr(),
-                    ),
+                    )),
                 ];
                 assert!(got.iter().all(|&s| s == ERROR), "nvr = {n}: {got:?}");
             }
         }
         // NULL out-pointers of single values
-        assert_eq!((a.get_fmu_state)(c, nullm()), ERROR);
-        assert_eq!((a.free_fmu_state)(c, nullm()), ERROR);
-        assert_eq!((a.set_fmu_state)(c, nullm()), ERROR);
-        assert_eq!((a.serialized_fmu_state_size)(c, nullm(), nullm()), ERROR);
-        assert_eq!((a.get_status)(c, 0, nullm()), ERROR);
-        assert_eq!((a.get_real_status)(c, 2, nullm()), ERROR);
-        assert_eq!((a.get_boolean_status)(c, 3, nullm()), ERROR);
-        assert_eq!((a.get_string_status)(c, 1, nullm()), ERROR);
+        assert_eq!(r((a.get_fmu_state)(c, nullm())), ERROR);
+        assert_eq!(r((a.free_fmu_state)(c, nullm())), ERROR);
+        assert_eq!(r((a.set_fmu_state)(c, nullm())), ERROR);
+        assert_eq!(r((a.serialized_fmu_state_size)(c, nullm(), nullm())), ERROR);
+        assert_eq!(r((a.get_status)(c, 0, nullm())), ERROR);
+        assert_eq!(r((a.get_real_status)(c, 2, nullm())), ERROR);
+        assert_eq!(r((a.get_boolean_status)(c, 3, nullm())), ERROR);
+        assert_eq!(r((a.get_string_status)(c, 1, nullm())), ERROR);
         // fmi2FreeFMUstate of a NULL state is a no-op
         let mut s: sys::fmi2FMUstate = nullm();
-        assert_eq!((a.free_fmu_state)(c, &mut s), OK);
+        assert_eq!(r((a.free_fmu_state)(c, &mut s)), OK);
         // a state pointer this instance never made: compared, never dereferenced
-        assert_eq!((a.set_fmu_state)(c, 0x10 as _), ERROR);
+        assert_eq!(r((a.set_fmu_state)(c, 0x10 as _)), ERROR);
         let mut bogus = 0x10 as sys::fmi2FMUstate;
-        assert_eq!((a.free_fmu_state)(c, &mut bogus), ERROR);
+        assert_eq!(r((a.free_fmu_state)(c, &mut bogus)), ERROR);
         assert_eq!(
-            (a.get_fmu_state)(c, &mut bogus),
+            r((a.get_fmu_state)(c, &mut bogus)),
             ERROR,
             "overwrite of a foreign state"
         );
         // serialized state: NULL buffer with nonzero size, wrong size, NULL out
         let st = f.get_state().unwrap();
         let mut n = 0;
-        assert_eq!((a.serialized_fmu_state_size)(c, st, &mut n), OK);
-        assert_eq!((a.serialize_fmu_state)(c, st, nullm(), n), ERROR);
+        assert_eq!(r((a.serialized_fmu_state_size)(c, st, &mut n)), OK);
+        assert_eq!(r((a.serialize_fmu_state)(c, st, nullm(), n)), ERROR);
         let mut buf = vec![0u8; n + 1];
         assert_eq!(
-            (a.serialize_fmu_state)(c, st, buf.as_mut_ptr().cast(), n + 1),
+            r((a.serialize_fmu_state)(
+                c,
+                st,
+                buf.as_mut_ptr().cast(),
+                n + 1
+            )),
             ERROR
         );
         assert_eq!(
-            (a.serialize_fmu_state)(c, st, buf.as_mut_ptr().cast(), n - 1),
+            r((a.serialize_fmu_state)(
+                c,
+                st,
+                buf.as_mut_ptr().cast(),
+                n - 1
+            )),
             ERROR
         );
-        assert_eq!((a.deserialize_fmu_state)(c, null(), 10, &mut s), ERROR);
+        assert_eq!(r((a.deserialize_fmu_state)(c, null(), 10, &mut s)), ERROR);
         assert_eq!(
-            (a.deserialize_fmu_state)(c, buf.as_ptr().cast(), 0, &mut s),
+            r((a.deserialize_fmu_state)(c, buf.as_ptr().cast(), 0, &mut s)),
             ERROR
         );
         assert_eq!(
-            (a.deserialize_fmu_state)(c, buf.as_ptr().cast(), n, nullm()),
+            r((a.deserialize_fmu_state)(
+                c,
+                buf.as_ptr().cast(),
+                n,
+                nullm()
+            )),
             ERROR
         );
         assert_eq!(f.free_state(st), OK);
         // a state of another instance is foreign here
         let g = in_state(Iface::Cs, StepComplete);
         let other = g.get_state().unwrap();
-        assert_eq!((a.set_fmu_state)(c, other), ERROR);
+        assert_eq!(r((a.set_fmu_state)(c, other)), ERROR);
         assert_eq!(g.free_state(other), OK);
     }
     assert_eq!(
@@ -920,6 +971,7 @@ fn null_arrays_with_zero_and_nonzero_length() {
         before,
         "rejected calls changed the instance"
     );
+    assert_eq!(f.free_state(saved), OK);
     f.assert_clean();
 }
 
@@ -928,8 +980,17 @@ fn wrong_types_and_unknown_value_references() {
     for state in [Instantiated, Init, StepComplete] {
         let f = in_state(Iface::Cs, state);
         let before = f.blob().unwrap();
+        let saved = f.get_state().unwrap();
         let (a, c) = (f.api, f.c);
-        let mut r = [0.0; 2];
+        // Each refused call puts the instance in state Error (FMI 2.0 section 2.1.3); the
+        // restore of the state taken before lets the next call meet the same instance.
+        let r = |status: u32| -> u32 {
+            if status == ERROR {
+                f.resume(saved);
+            }
+            status
+        };
+        let mut rv = [0.0; 2];
         let mut i = [0; 2];
         let mut s = [std::ptr::null(); 2];
         unsafe {
@@ -940,35 +1001,55 @@ fn wrong_types_and_unknown_value_references() {
                 [vr::MODEL, vr::Q1],
             ] {
                 assert_eq!(
-                    (a.get_real)(c, bad.as_ptr(), 2, r.as_mut_ptr()),
+                    r((a.get_real)(c, bad.as_ptr(), 2, rv.as_mut_ptr())),
                     ERROR,
                     "{bad:?}"
                 );
                 assert_eq!(
-                    (a.set_real)(c, bad.as_ptr(), 2, [1.0, 2.0].as_ptr()),
+                    r((a.set_real)(c, bad.as_ptr(), 2, [1.0, 2.0].as_ptr())),
                     ERROR,
                     "{bad:?}"
                 );
             }
             for bad in [vr::Q1, vr::PRELOAD, 99_999, u32::MAX] {
-                assert_eq!((a.get_integer)(c, [bad].as_ptr(), 1, i.as_mut_ptr()), ERROR);
-                assert_eq!((a.set_integer)(c, [bad].as_ptr(), 1, [2].as_ptr()), ERROR);
+                assert_eq!(
+                    r((a.get_integer)(c, [bad].as_ptr(), 1, i.as_mut_ptr())),
+                    ERROR
+                );
+                assert_eq!(
+                    r((a.set_integer)(c, [bad].as_ptr(), 1, [2].as_ptr())),
+                    ERROR
+                );
             }
             for bad in [vr::Q1, vr::MODEL, 99_999] {
-                assert_eq!((a.get_boolean)(c, [bad].as_ptr(), 1, i.as_mut_ptr()), ERROR);
-                assert_eq!((a.set_boolean)(c, [bad].as_ptr(), 1, [1].as_ptr()), ERROR);
+                assert_eq!(
+                    r((a.get_boolean)(c, [bad].as_ptr(), 1, i.as_mut_ptr())),
+                    ERROR
+                );
+                assert_eq!(
+                    r((a.set_boolean)(c, [bad].as_ptr(), 1, [1].as_ptr())),
+                    ERROR
+                );
             }
             for any in [vr::Q1, vr::MODEL, 99_999] {
-                assert_eq!((a.get_string)(c, [any].as_ptr(), 1, s.as_mut_ptr()), ERROR);
                 assert_eq!(
-                    (a.set_string)(c, [any].as_ptr(), 1, [c"x".as_ptr()].as_ptr()),
+                    r((a.get_string)(c, [any].as_ptr(), 1, s.as_mut_ptr())),
+                    ERROR
+                );
+                assert_eq!(
+                    r((a.set_string)(
+                        c,
+                        [any].as_ptr(),
+                        1,
+                        [c"x".as_ptr()].as_ptr()
+                    )),
                     ERROR
                 );
             }
             // outputs and calculated parameters cannot be set
             for v in [vr::M, vr::DELTA, vr::N, vr::F[1]] {
                 assert_eq!(
-                    (a.set_real)(c, [v].as_ptr(), 1, [1.0].as_ptr()),
+                    r((a.set_real)(c, [v].as_ptr(), 1, [1.0].as_ptr())),
                     ERROR,
                     "vr {v}"
                 );
@@ -983,7 +1064,13 @@ fn wrong_types_and_unknown_value_references() {
                 (99, 1, 1.0),
             ] {
                 assert_eq!(
-                    (a.set_real_input_derivatives)(c, [v].as_ptr(), 1, [o].as_ptr(), [x].as_ptr()),
+                    r((a.set_real_input_derivatives)(
+                        c,
+                        [v].as_ptr(),
+                        1,
+                        [o].as_ptr(),
+                        [x].as_ptr()
+                    )),
                     ERROR,
                     "{v} {o} {x}"
                 );
@@ -996,7 +1083,7 @@ fn wrong_types_and_unknown_value_references() {
                 (vr::J_ROTOR, 0.0),
             ] {
                 assert_eq!(
-                    (a.set_real)(c, [v].as_ptr(), 1, [x].as_ptr()),
+                    r((a.set_real)(c, [v].as_ptr(), 1, [x].as_ptr())),
                     ERROR,
                     "{v} = {x} in {state:?}"
                 );
@@ -1009,7 +1096,7 @@ fn wrong_types_and_unknown_value_references() {
                 (117, 0),
             ] {
                 assert_eq!(
-                    (a.set_integer)(c, [v].as_ptr(), 1, [x].as_ptr()),
+                    r((a.set_integer)(c, [v].as_ptr(), 1, [x].as_ptr())),
                     ERROR,
                     "{v} = {x}"
                 );
@@ -1024,19 +1111,21 @@ fn wrong_types_and_unknown_value_references() {
                     Err(ERROR),
                     "vr {v} before initialization"
                 );
+                f.resume(saved);
             }
         }
         if state == StepComplete {
             // fixed parameters cannot change during the simulation
-            assert_eq!(f.set_reals(&[vr::J_ROTOR], &[1.0]), ERROR);
-            assert_eq!(f.set_ints(&[vr::MODEL], &[1]), ERROR);
-            assert_eq!(f.set_bools(&[vr::PRELOAD], &[1]), ERROR);
+            assert_eq!(r(f.set_reals(&[vr::J_ROTOR], &[1.0])), ERROR);
+            assert_eq!(r(f.set_ints(&[vr::MODEL], &[1])), ERROR);
+            assert_eq!(r(f.set_bools(&[vr::PRELOAD], &[1])), ERROR);
         }
         assert_eq!(
             f.blob().unwrap(),
             before,
             "{state:?}: a rejected call changed the instance"
         );
+        assert_eq!(f.free_state(saved), OK);
         f.assert_clean();
         // every rejection was logged with its function's name
         let msgs = f.rec.messages();
@@ -1052,6 +1141,7 @@ fn wrong_types_and_unknown_value_references() {
 fn bad_step_arguments_are_rejected_and_change_nothing() {
     let f = in_state(Iface::Cs, StepComplete);
     let before = f.blob().unwrap();
+    let saved = f.get_state().unwrap();
     let t = f.time().unwrap();
     for (tc, h) in [
         (t, 0.0),
@@ -1066,8 +1156,15 @@ fn bad_step_arguments_are_rejected_and_change_nothing() {
         (f64::INFINITY, 1e-3),
     ] {
         assert_eq!(f.step(tc, h), ERROR, "fmi2DoStep({tc}, {h})");
+        // State Error (FMI 2.0 section 2.1.3), nothing else changed; a restore resumes.
+        assert_eq!(
+            f.blob().unwrap(),
+            harness::patch_state_code(&before, state_code(Error))
+        );
+        f.resume(saved);
     }
     assert_eq!(f.blob().unwrap(), before);
+    assert_eq!(f.free_state(saved), OK);
     // stop time: a step beyond it is rejected
     let g = Fmu::new("stop");
     unsafe { assert_eq!((g.api.setup_experiment)(g.c, 0, 0.0, 0.0, 1, 2e-3), OK) };
@@ -1078,6 +1175,7 @@ fn bad_step_arguments_are_rejected_and_change_nothing() {
     assert_eq!(g.step(2e-3, 1e-3), ERROR);
     // bad experiment setups
     let h = Fmu::new("setup");
+    let fresh = h.get_state().unwrap();
     unsafe {
         for (td, tol, t0, sd, t1) in [
             (1, -1.0, 0.0, 0, 0.0),
@@ -1087,6 +1185,14 @@ fn bad_step_arguments_are_rejected_and_change_nothing() {
             (0, 0.0, 0.0, 1, f64::INFINITY),
         ] {
             assert_eq!((h.api.setup_experiment)(h.c, td, tol, t0, sd, t1), ERROR);
+            let msgs = h.rec.messages();
+            assert!(
+                msgs.last()
+                    .is_some_and(|m| m.text.contains("fmi2SetupExperiment: ")
+                        && !m.text.contains("illegal call sequence")),
+                "{msgs:?}"
+            );
+            h.resume(fresh);
         }
     }
     f.assert_clean();
@@ -1106,12 +1212,15 @@ fn logger_gets_its_environment_and_categories() {
         "{msgs:?}"
     );
     assert!(msgs.iter().all(|m| m.instance == "logging"));
+    let saved = f.get_state().unwrap();
     unsafe {
         // unknown category rejects the whole call
         let cats = [c"logCalls".as_ptr(), c"noSuchCategory".as_ptr()];
         assert_eq!((f.api.set_debug_logging)(f.c, 0, 2, cats.as_ptr()), ERROR);
+        f.resume(saved);
         assert_eq!((f.api.set_debug_logging)(f.c, 0, 1, cats.as_ptr()), OK);
     }
+    assert_eq!(f.free_state(saved), OK);
     f.rec.take();
     assert_eq!(f.step(1e-3, 1e-3), OK);
     assert!(f.rec.take().is_empty(), "logCalls switched off");

@@ -10,10 +10,11 @@
 //! cross-checked against the masks of the Modelica Reference FMUs (`src/fmi3Functions.c`),
 //! not from this code. Every row is driven through every state on a fresh instance; a call
 //! outside its states must return fmi3Error, log a message naming the function, and leave the
-//! serialized FMU state byte-identical.
+//! instance Terminated (section 2.3.1) with its serialized FMU state otherwise byte-identical.
 //!
 //! States: Instantiated, InitializationMode, EventMode, ContinuousTimeMode (ME) or StepMode
-//! (CS), Terminated. CS reaches EventMode only with `eventModeUsed = true`.
+//! (CS), Terminated by fmi3Terminate and Terminated by an error. CS reaches EventMode only
+//! with `eventModeUsed = true`.
 //!
 //! The archive is built by `cargo run --release -p fmu-build` (scripts/test.sh does it before
 //! `cargo test`); without it these tests fail with a message saying so.
@@ -79,9 +80,23 @@ enum St {
     /// ContinuousTimeMode (ME) or StepMode (CS).
     Run,
     Term,
+    /// Terminated, entered by a call that returned fmi3Error (section 2.3.1: "if any function
+    /// called in super state FMU State Settable returns fmi3Error, the FMU enters state
+    /// Terminated"): the same state as `Term`, so every row allows there what it allows in
+    /// `Term`.
+    Failed,
 }
 use St::*;
-const ALL: &[St] = &[Inst, Init, Event, Run, Term];
+const ALL: &[St] = &[Inst, Init, Event, Run, Term, Failed];
+
+/// The state whose column of the contract holds for `s`: `Failed` is Terminated.
+fn column(s: St) -> St {
+    if s == Failed {
+        Term
+    } else {
+        s
+    }
+}
 
 /// A fresh instance of the interface (`me`) brought into `state`, at rated load; a CS instance
 /// in StepMode has done one step of 1 ms, an ME instance in ContinuousTimeMode is at t = 0.
@@ -111,6 +126,11 @@ fn in_state(me: bool, state: St) -> Fmu3 {
             (false, Term) => {
                 assert_eq!(f.step(0.0, 1e-3).0, OK);
                 assert_eq!((f.api.terminate)(f.c), OK);
+            }
+            (true, Failed) => assert_eq!((f.api.set_time)(f.c, f64::NAN), ERROR),
+            (false, Failed) => {
+                assert_eq!(f.step(0.0, 1e-3).0, OK);
+                assert_eq!(f.step(5.0, 1e-3).0, ERROR, "a step at the wrong time");
             }
             _ => unreachable!(),
         }
@@ -442,14 +462,14 @@ fn run_matrix(me: bool) {
         };
         for &state in ALL {
             let f = in_state(me, state);
-            let t = if !me && matches!(state, Run | Term) {
+            let t = if !me && matches!(state, Run | Term | Failed) {
                 1e-3
             } else {
                 0.0
             };
             let before = f.blob().expect("serialize the state before the call");
             f.rec.take();
-            let allowed = std.contains(&state) || ext.contains(&state);
+            let allowed = std.contains(&column(state)) || ext.contains(&column(state));
             let s = call(&f, func, t);
             let msgs = f.rec.take();
             let what = format!(
@@ -487,8 +507,11 @@ fn run_matrix(me: bool) {
                         "{what}: no error message naming the function: {msgs:?}"
                     ));
                 }
-                if f.blob().as_ref() != Some(&before) {
-                    failures.push(format!("{what}: the rejected call changed the FMU state"));
+                // Section 2.3.1: the instance is now Terminated, with nothing else changed.
+                if f.blob() != Some(fmi3h::patch_state_code3(&before, fmi3h::TERMINATED_CODE)) {
+                    failures.push(format!(
+                        "{what}: the rejected call must leave the instance Terminated, unchanged otherwise"
+                    ));
                 }
             }
             f.assert_clean();
@@ -708,9 +731,12 @@ fn fmu_state_round_trip_replays_bit_for_bit() {
         );
         // a CS state is refused by an ME instance and the reverse, with no change
         let other = new(if me { Kind3::Cs } else { Kind3::Me });
-        let before = other.blob();
+        let before = other.blob().unwrap();
         assert_eq!(other.deserialize(&blob).map(|_| ()), Err(ERROR));
-        assert_eq!(other.blob(), before);
+        assert!(
+            other.blob().unwrap() == fmi3h::patch_state_code3(&before, fmi3h::TERMINATED_CODE),
+            "refused: Terminated (section 2.3.1), nothing else changed"
+        );
     }
 }
 
@@ -964,6 +990,9 @@ fn null_pointers_nan_values_and_unknown_value_references_are_refused_without_cha
     let f = in_state(false, Run);
     let (a, c) = (f.api, f.c);
     let before = f.blob().unwrap();
+    let saved = f.get_state().unwrap();
+    // Each refused call makes the instance Terminated (FMI 3.0 section 2.3.1) with nothing
+    // else changed; a restore of the state taken before lets the next call meet the same one.
     let check = |what: &str, s: u32| {
         assert_eq!(s, ERROR, "{what}");
         let msgs = f.rec.take();
@@ -972,7 +1001,11 @@ fn null_pointers_nan_values_and_unknown_value_references_are_refused_without_cha
                 .any(|m| m.status == ERROR && m.text.contains(what)),
             "{what}: {msgs:?}"
         );
-        assert_eq!(f.blob().unwrap(), before, "{what} changed the instance");
+        assert!(
+            f.blob().unwrap() == fmi3h::patch_state_code3(&before, fmi3h::TERMINATED_CODE),
+            "{what} changed the instance beyond its state"
+        );
+        f.resume(saved);
     };
     // SAFETY: NULL pointers with nonzero counts are what is being tested; the FMU must refuse
     // them before any access.
@@ -1089,20 +1122,24 @@ fn null_pointers_nan_values_and_unknown_value_references_are_refused_without_cha
             ERROR
         );
         assert!(f.rec.take().iter().any(|m| m.text.contains("Float32")));
+        f.resume(saved);
         let mut u8v = [0u8];
         assert_eq!(
             (a.get_uint8)(c, [1u32].as_ptr(), 1, u8v.as_mut_ptr(), 1),
             ERROR
         );
         assert!(f.rec.take().iter().any(|m| m.text.contains("UInt8")));
+        f.resume(saved);
         assert_eq!((a.activate_model_partition)(c, 1, 0.0), ERROR);
         assert!(f
             .rec
             .take()
             .iter()
             .any(|m| m.text.contains("fmi3ActivateModelPartition")));
+        f.resume(saved);
     }
     assert_eq!(f.blob().unwrap(), before);
+    assert_eq!(f.free_state(saved), OK);
     // still usable
     assert_eq!(f.step(1e-3, 1e-3).0, OK);
     f.assert_clean();
@@ -1112,34 +1149,38 @@ fn null_pointers_nan_values_and_unknown_value_references_are_refused_without_cha
 fn model_exchange_nan_states_and_wrong_counts_are_refused() {
     let f = in_state(true, Run);
     let before = f.blob().unwrap();
-    let mut x = f.get_x().unwrap();
-    x[3] = f64::NAN;
-    assert_eq!(f.set_x(&x), ERROR);
-    assert_eq!(f.set_x(&x[..15]), ERROR);
-    let mut dx = vec![0.0; 15];
-    // SAFETY: buffer of 15 with a count of 15: the FMU must refuse the count.
-    assert_eq!(
-        unsafe { (f.api.get_continuous_state_derivatives)(f.c, dx.as_mut_ptr(), 15) },
-        ERROR
-    );
-    // SAFETY: NULL with a nonzero count must be refused.
-    assert_eq!(
-        unsafe { (f.api.set_continuous_states)(f.c, std::ptr::null(), 16) },
-        ERROR
-    );
-    assert_eq!(f.set_time(f64::NAN), ERROR);
-    let msgs = f.rec.take();
-    for name in [
-        "fmi3SetContinuousStates",
-        "fmi3GetContinuousStateDerivatives",
-        "fmi3SetTime",
-    ] {
+    let saved = f.get_state().unwrap();
+    // Each refused call makes the instance Terminated (FMI 3.0 section 2.3.1) with nothing
+    // else changed, and names the function; a restore brings the run back.
+    let refused = |name: &str, s: u32| {
+        assert_eq!(s, ERROR, "{name}");
+        let msgs = f.rec.take();
         assert!(
             msgs.iter().any(|m| m.text.contains(name)),
             "no message naming {name}: {msgs:?}"
         );
-    }
+        assert!(
+            f.blob().unwrap() == fmi3h::patch_state_code3(&before, fmi3h::TERMINATED_CODE),
+            "{name} changed the instance beyond its state"
+        );
+        f.resume(saved);
+    };
+    let mut x = f.get_x().unwrap();
+    x[3] = f64::NAN;
+    refused("fmi3SetContinuousStates", f.set_x(&x));
+    refused("fmi3SetContinuousStates", f.set_x(&x[..15]));
+    let mut dx = vec![0.0; 15];
+    // SAFETY: buffer of 15 with a count of 15: the FMU must refuse the count.
+    refused("fmi3GetContinuousStateDerivatives", unsafe {
+        (f.api.get_continuous_state_derivatives)(f.c, dx.as_mut_ptr(), 15)
+    });
+    // SAFETY: NULL with a nonzero count must be refused.
+    refused("fmi3SetContinuousStates", unsafe {
+        (f.api.set_continuous_states)(f.c, std::ptr::null(), 16)
+    });
+    refused("fmi3SetTime", f.set_time(f64::NAN));
     assert_eq!(f.blob().unwrap(), before);
+    assert_eq!(f.free_state(saved), OK);
     let _ = DISCARD;
 }
 
@@ -1161,8 +1202,19 @@ fn set_time_keeps_the_bounds_of_the_standard() {
     assert_eq!(f.enter_init(0.0), OK);
     assert_eq!(f.set_f64(&[vr3::Q1, vr3::Q2], &RATED), OK);
     assert_eq!(f.exit_init(), OK);
-    assert_eq!(f.set_time(-1.0), ERROR, "below startTime");
-    assert!(f.rec.take().iter().any(|m| m.text.contains("startTime")));
+    // A refused time makes the instance Terminated (section 2.3.1): each check restores the
+    // state taken just before.
+    let refused = |t: f64, why: &str| {
+        let saved = f.get_state().unwrap();
+        assert_eq!(f.set_time(t), ERROR, "{why}");
+        assert!(
+            f.rec.take().iter().any(|m| m.text.contains(why)),
+            "no message naming {why}"
+        );
+        f.resume(saved);
+        assert_eq!(f.free_state(saved), OK);
+    };
+    refused(-1.0, "startTime");
     // SAFETY: live instance.
     assert_eq!(unsafe { (f.api.enter_continuous_time_mode)(f.c) }, OK);
     for t in [1e-3, 2e-3] {
@@ -1172,33 +1224,19 @@ fn set_time_keeps_the_bounds_of_the_standard() {
     // Completed steps at 1 ms and 2 ms: an integrator may go back to 1 ms, not before it.
     assert_eq!(f.set_time(1.5e-3), OK);
     assert_eq!(f.set_time(1e-3), OK);
-    assert_eq!(
-        f.set_time(0.999e-3),
-        ERROR,
-        "below the second-last completed step"
-    );
-    assert!(f
-        .rec
-        .take()
-        .iter()
-        .any(|m| m.text.contains("second-last fmi3CompletedIntegratorStep")));
+    refused(0.999e-3, "second-last fmi3CompletedIntegratorStep");
     assert_eq!(f.set_time(1.5e-3), OK);
     let before_event = f.blob().unwrap();
     // SAFETY: live instance.
     assert_eq!(unsafe { (f.api.enter_event_mode)(f.c) }, OK);
-    assert_eq!(f.set_time(1.2e-3), ERROR, "below the last event");
-    assert!(f
-        .rec
-        .take()
-        .iter()
-        .any(|m| m.text.contains("last fmi3EnterEventMode")));
+    refused(1.2e-3, "last fmi3EnterEventMode");
     assert_eq!(f.set_time(1.5e-3), OK);
     // The serialized state taken before the event restores the bounds of that moment.
     let s = f.deserialize(&before_event).unwrap();
     assert_eq!(f.set_state(s), OK);
     assert_eq!(f.free_state(s), OK);
     assert_eq!(f.set_time(1.2e-3), OK, "{:?}", f.rec.take());
-    assert_eq!(f.set_time(0.5e-3), ERROR);
+    refused(0.5e-3, "second-last fmi3CompletedIntegratorStep");
     f.assert_clean();
 }
 
@@ -1257,10 +1295,18 @@ fn a_value_beyond_its_bounds_is_discarded() {
         .iter()
         .any(|m| m.status == DISCARD && m.text.contains("above its maximum")));
     assert_eq!(f.set_f64(&[vr3::Q1, vr3::Q2], &[-2e12, 1.0]), DISCARD);
+    assert_eq!(
+        f.blob().unwrap(),
+        before,
+        "nothing changed, still in Step Mode"
+    );
     // An illegal argument anywhere in the call is an error, even after a value out of bounds.
+    let saved = f.get_state().unwrap();
     assert_eq!(f.set_f64(&[vr3::Q1, 9999], &[2e12, 1.0]), ERROR);
+    f.resume(saved);
     assert_eq!(f.set_f64(&[vr3::Q1, vr3::Q2], &[2e12, f64::NAN]), ERROR);
-    f.rec.take();
+    f.resume(saved);
+    assert_eq!(f.free_state(saved), OK);
     assert_eq!(f.blob().unwrap(), before, "nothing changed");
     assert_eq!(f.step(1e-3, 1e-3).0, OK);
     f.assert_clean();

@@ -88,9 +88,13 @@ fn open_fuzz_findings_still_fail() {
 
 /// Rated load, balanced: Q1 = N·Q2, rotor at rated speed, preloaded.
 fn rated(f: &Fmu) -> (f64, f64) {
+    let fresh = f.get_state().unwrap();
     let n = f.get_reals(&[vr::N]);
-    // N is calculated: readable from initialization mode on
+    // N is calculated: readable from initialization mode on; the refusal is an fmi2Error,
+    // after which a restore brings the instance back (FMI 2.0 section 2.1.3)
     assert!(n.is_err(), "N before initialization");
+    f.resume(fresh);
+    assert_eq!(f.free_state(fresh), OK);
     assert_eq!(f.setup(0.0), OK);
     assert_eq!(f.enter(), OK);
     let n = f.get_reals(&[vr::N]).unwrap()[0];
@@ -237,8 +241,11 @@ fn two_importers_in_one_process() {
 }
 
 /// Two instances with identical history; `bad` is applied to the first only and must be
-/// rejected; then both go on identically and their outputs stay bit-identical.
-fn twin_after(what: &str, setup_bad: impl Fn(&Fmu) -> Vec<u32>) {
+/// rejected. Each rejection is an fmi2Error, after which the importer restores the FMU state it
+/// took before (FMI 2.0 section 2.1.3): `bad` passes each status through the resumer it is
+/// given, so that every bad call meets the live instance. Then both go on identically and
+/// their outputs stay bit-identical.
+fn twin_after(what: &str, setup_bad: impl Fn(&Fmu, &dyn Fn(u32) -> u32) -> Vec<u32>) {
     let a = Fmu::new("victim");
     let b = Fmu::new("twin");
     for f in [&a, &b] {
@@ -253,8 +260,16 @@ fn twin_after(what: &str, setup_bad: impl Fn(&Fmu) -> Vec<u32>) {
             assert_eq!(f.step(f64::from(i) * 1e-3, 1e-3), OK);
         }
     }
-    let statuses = setup_bad(&a);
+    let saved = a.get_state().unwrap();
+    let resume = |s: u32| {
+        if s == ERROR {
+            a.resume(saved);
+        }
+        s
+    };
+    let statuses = setup_bad(&a, &resume);
     assert!(statuses.iter().all(|&s| s == ERROR), "{what}: {statuses:?}");
+    assert_eq!(a.free_state(saved), OK);
     for i in 10..200 {
         if i == 50 {
             for f in [&a, &b] {
@@ -277,64 +292,67 @@ fn twin_after(what: &str, setup_bad: impl Fn(&Fmu) -> Vec<u32>) {
 #[test]
 fn nothing_lost_after_rejected_calls() {
     let t = 10e-3;
-    twin_after("NaN input", |f| {
+    twin_after("NaN input", |f, r| {
         vec![
-            f.set_reals(&[vr::Q1], &[f64::NAN]),
-            f.set_reals(&[vr::Q2, vr::Q1], &[1.0, f64::INFINITY]),
+            r(f.set_reals(&[vr::Q1], &[f64::NAN])),
+            r(f.set_reals(&[vr::Q2, vr::Q1], &[1.0, f64::INFINITY])),
         ]
     });
-    twin_after("bad parameter", |f| {
+    twin_after("bad parameter", |f, r| {
         vec![
-            f.set_reals(&[vr::J_ROTOR], &[-1.0]),
-            f.set_ints(&[vr::MODEL], &[7]),
-            f.set_bools(&[vr::PRELOAD], &[1]),
+            r(f.set_reals(&[vr::J_ROTOR], &[-1.0])),
+            r(f.set_ints(&[vr::MODEL], &[7])),
+            r(f.set_bools(&[vr::PRELOAD], &[1])),
         ]
     });
-    twin_after("wrong state", |f| unsafe {
+    twin_after("wrong state", |f, r| unsafe {
         vec![
-            (f.api.enter_initialization_mode)(f.c),
-            (f.api.exit_initialization_mode)(f.c),
-            (f.api.setup_experiment)(f.c, 0, 0.0, 0.0, 0, 0.0),
-            (f.api.cancel_step)(f.c),
+            r((f.api.enter_initialization_mode)(f.c)),
+            r((f.api.exit_initialization_mode)(f.c)),
+            r((f.api.setup_experiment)(f.c, 0, 0.0, 0.0, 0, 0.0)),
+            r((f.api.cancel_step)(f.c)),
         ]
     });
-    twin_after("bad value reference", |f| {
+    twin_after("bad value reference", |f, r| {
         vec![
-            f.set_reals(&[vr::Q1, 4711], &[1.0, 2.0]),
-            f.set_reals(&[vr::Q2, vr::M], &[1.0, 2.0]),
-            f.set_ints(&[vr::Q1], &[1]),
+            r(f.set_reals(&[vr::Q1, 4711], &[1.0, 2.0])),
+            r(f.set_reals(&[vr::Q2, vr::M], &[1.0, 2.0])),
+            r(f.set_ints(&[vr::Q1], &[1])),
         ]
     });
-    twin_after("bad step", |f| {
+    twin_after("bad step", |f, r| {
         vec![
-            f.step(t, 0.0),
-            f.step(t, -1e-3),
-            f.step(t, f64::NAN),
-            f.step(t + 1.0, 1e-3),
-            f.step(t, 1e307),
-            f.step(t, f64::MAX),
+            r(f.step(t, 0.0)),
+            r(f.step(t, -1e-3)),
+            r(f.step(t, f64::NAN)),
+            r(f.step(t + 1.0, 1e-3)),
+            r(f.step(t, 1e307)),
+            r(f.step(t, f64::MAX)),
         ]
     });
-    twin_after("bad input derivative", |f| unsafe {
-        vec![(f.api.set_real_input_derivatives)(
+    twin_after("bad input derivative", |f, r| unsafe {
+        vec![r((f.api.set_real_input_derivatives)(
             f.c,
             [vr::Q1, vr::Q2].as_ptr(),
             2,
             [1, 2].as_ptr(),
             [1.0, 1.0].as_ptr(),
-        )]
+        ))]
     });
-    twin_after("corrupted state blob", |f| {
+    twin_after("corrupted state blob", |f, r| {
         let blob = f.blob().unwrap();
         let mut out = Vec::new();
         for at in [0, 20, blob.len() / 2, blob.len() - 1] {
             let mut bad = blob.clone();
             bad[at] ^= 0x5a;
-            out.push(f.deserialize(&bad).err().unwrap_or(OK));
+            out.push(r(f.deserialize(&bad).err().unwrap_or(OK)));
             // with a valid checksum the model's own decoder must refuse or accept consistently
         }
-        out.push(f.deserialize(&blob[..blob.len() - 9]).err().unwrap_or(OK));
-        out.push(f.deserialize(&[]).err().unwrap_or(OK));
+        out.push(r(f
+            .deserialize(&blob[..blob.len() - 9])
+            .err()
+            .unwrap_or(OK)));
+        out.push(r(f.deserialize(&[]).err().unwrap_or(OK)));
         out
     });
 }

@@ -440,6 +440,16 @@ impl Fmu3 {
             Err(st)
         }
     }
+    /// After an fmi3Error the instance is Terminated (FMI 3.0 section 2.3.1): it refuses
+    /// fmi3ExitInitializationMode as an illegal call sequence there, and restoring `saved`, an
+    /// FMU state taken before the error, brings the run back.
+    pub fn resume(&self, saved: fmi3FMUState) {
+        assert_eq!(self.exit_init(), ERROR);
+        let msgs = self.rec.take();
+        let last = msgs.last().map(|m| m.text.as_str()).unwrap_or("");
+        assert!(last.contains("called in state Terminated"), "{last}");
+        assert_eq!(self.set_state(saved), OK);
+    }
     pub fn set_state(&self, s: fmi3FMUState) -> fmi3Status {
         // SAFETY: a state of this instance.
         unsafe { (self.api.set_fmu_state)(self.c, s) }
@@ -557,6 +567,20 @@ pub fn fix_checksum3(b: &mut [u8]) {
     let end = b.len() - 8;
     let sum = fmi_layer::guid::fnv1a_64(&b[..end]);
     b[end..].copy_from_slice(&sum.to_le_bytes());
+}
+
+/// The state byte of Terminated, the state an fmi3Error enters, in a serialized FMU state
+/// (`fmi_layer::state::FmiState` order).
+pub const TERMINATED_CODE: u8 = 7;
+
+/// A serialized FMU state with its state-machine byte replaced by `code` and the checksum
+/// recomputed (as `patch_state_code` of `harness.rs`, for the FMI 3.0 blobs of the same layout).
+pub fn patch_state_code3(blob: &[u8], code: u8) -> Vec<u8> {
+    let guid_len = u32::from_le_bytes(blob[12..16].try_into().unwrap()) as usize;
+    let mut b = blob.to_vec();
+    b[16 + guid_len + 8] = code;
+    fix_checksum3(&mut b);
+    b
 }
 
 // ---- fuzz input decoding -------------------------------------------------------------------
@@ -1035,7 +1059,15 @@ pub fn run_calls3(data: &[u8]) {
         valid_status3(s, name);
         let after = f.fingerprint();
         if s != OK && s != WARNING {
-            assert_eq!(before, after, "a rejected {name} changed the instance");
+            // Unchanged, except that an fmi3Error makes the instance Terminated (section 2.3.1).
+            let expected = match &before {
+                Some(b) if s == ERROR => Some(patch_state_code3(b, TERMINATED_CODE)),
+                _ => before.clone(),
+            };
+            assert_eq!(
+                expected, after,
+                "a rejected {name} changed the instance beyond its state"
+            );
         } else if !mutating {
             assert_eq!(before, after, "{name} (a getter) changed the instance");
         }
@@ -1137,10 +1169,11 @@ pub fn run_state_blobs3(data: &[u8]) {
         }
         Err(st) => {
             valid_status3(st, "fmi3DeserializeFMUState");
+            // Unchanged but Terminated (FMI 3.0 section 2.3.1).
             assert_eq!(
-                before,
+                before.map(|b| patch_state_code3(&b, TERMINATED_CODE)),
                 f.fingerprint(),
-                "a rejected deserialization changed the instance"
+                "a rejected deserialization changed the instance beyond its state"
             );
         }
     }

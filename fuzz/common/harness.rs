@@ -400,6 +400,16 @@ impl Fmu {
     pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
         unsafe { (self.api.set_fmu_state)(self.c, s) }
     }
+    /// After an fmi2Error the instance is in state Error (FMI 2.0 section 2.1.3): it refuses
+    /// fmi2EnterInitializationMode as an illegal call sequence there, and restoring `saved`, an
+    /// FMU state taken before the error, brings the run back.
+    pub fn resume(&self, saved: fmi2FMUstate) {
+        assert_eq!(self.enter(), ERROR);
+        let msgs = self.rec.messages();
+        let last = msgs.last().map(|m| m.text.as_str()).unwrap_or("");
+        assert!(last.contains("called in state Error"), "{last}");
+        assert_eq!(self.set_state(saved), OK);
+    }
     pub fn free_state(&self, mut s: fmi2FMUstate) -> fmi2Status {
         unsafe { (self.api.free_fmu_state)(self.c, &mut s) }
     }
@@ -500,6 +510,10 @@ impl Drop for Fmu {
         unsafe { (self.api.free_instance)(self.c) }
     }
 }
+
+/// The state byte of FMI 2.0's Error state in a serialized FMU state (`fmi_layer::state::FmiState`
+/// order).
+pub const ERROR_STATE_CODE: u8 = 8;
 
 /// A serialized FMU state with its state-machine byte replaced by `code` and the checksum
 /// recomputed (the layout of `fmi_layer::instance::serialize_snapshot`): a way to bring an
@@ -664,8 +678,9 @@ fn check_outputs(f: &Fmu, what: &str) {
 
 /// Fuzz target (a): decode `data` into a sequence of FMI calls with arbitrary arguments on
 /// one instance. Checks: no crash, no caught panic, no logger contract violation, every
-/// rejected call leaves the instance unchanged (its serialized FMU state is byte-identical),
-/// outputs after a successful step are finite.
+/// rejected call leaves the instance unchanged but for the error state an fmi2Error enters
+/// (its serialized FMU state is byte-identical otherwise), outputs after a successful step are
+/// finite.
 pub fn run_calls(data: &[u8]) {
     let mut b = Bytes::new(data);
     let f = Fmu::with_api(Api::linked(), "fuzz", b.u8() & 1 == 1);
@@ -674,8 +689,8 @@ pub fn run_calls(data: &[u8]) {
     let mut states: Vec<fmi2FMUstate> = Vec::new();
     let mut ops = 0;
     // The instance's fingerprint when known to be current: after a rejected call it is the
-    // one taken after the call (equal to the one before), so only a call that may have
-    // changed the instance (fmi2OK, fmi2Warning) makes the next call take a new one.
+    // one taken after the call, so only a call that may have changed the instance (fmi2OK,
+    // fmi2Warning) makes the next call take a new one.
     let mut known: Option<Option<Vec<u8>>> = None;
     while !b.done() && ops < 64 {
         ops += 1;
@@ -930,11 +945,16 @@ pub fn run_calls(data: &[u8]) {
         };
         valid_status(s, &what);
         if s != OK && s != WARNING {
-            // Nothing lost: a rejected call leaves the instance exactly as it was.
+            // Nothing lost: a rejected call leaves the instance as it was, except that an
+            // fmi2Error puts it in state Error (FMI 2.0 section 2.1.3).
             let after = f.fingerprint();
+            let expected = match &before {
+                Some(b) if s == ERROR => Some(patch_state_code(b, ERROR_STATE_CODE)),
+                _ => before.clone(),
+            };
             assert!(
-                before == after,
-                "{what} returned {s} but changed the instance: {:?}",
+                expected == after,
+                "{what} returned {s} but changed the instance beyond its state: {:?}",
                 f.rec.messages().last()
             );
             known = Some(after);
@@ -1003,10 +1023,11 @@ pub fn run_deserialize(data: &[u8]) {
         }
         Err(st) => {
             valid_status(st, "fmi2DeSerializeFMUstate");
+            // Unchanged but for state Error (FMI 2.0 section 2.1.3).
             assert_eq!(
-                before,
+                before.map(|b| patch_state_code(&b, ERROR_STATE_CODE)),
                 f.fingerprint(),
-                "a rejected deserialization changed the instance"
+                "a rejected deserialization changed the instance beyond its state"
             );
         }
     }
@@ -1019,6 +1040,17 @@ pub fn run_params(data: &[u8]) {
     let mut b = Bytes::new(data);
     let f = Fmu::new("fuzz-params");
     let n = b.u8() % 12;
+    // A refused value puts the instance in state Error (FMI 2.0 section 2.1.3); the importer
+    // here restores the state after the last accepted value and goes on.
+    let mut saved = f.get_state().unwrap();
+    let mut refused = |s: fmi2Status| {
+        if s == ERROR {
+            f.resume(saved);
+        } else {
+            assert_eq!(f.free_state(saved), OK);
+            saved = f.get_state().unwrap();
+        }
+    };
     for _ in 0..n {
         let s = match b.u8() % 3 {
             0 => {
@@ -1035,8 +1067,9 @@ pub fn run_params(data: &[u8]) {
             }
         };
         valid_status(s, "fmi2Set* of a parameter");
+        refused(s);
     }
-    let _ = f.get_reals(&[vr::I_P, vr::N]);
+    refused(f.get_reals(&[vr::I_P, vr::N]).err().unwrap_or(OK));
     assert_eq!(f.setup(0.0), OK);
     assert_eq!(f.enter(), OK);
     let (q1, q2) = (b.f64(), b.f64());

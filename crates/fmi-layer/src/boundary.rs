@@ -1,6 +1,6 @@
 //! The C boundary both ABI fronts share, each concern written once: [`guard`] (`catch_unwind`:
-//! a panic becomes an error status, the instance enters its error state), [`with_instance`]
-//! (NULL instance, state mask, body, one log message per rejected call) and the pointer checks
+//! a panic becomes an error status), [`with_instance`] (NULL instance, state mask, body, one
+//! log message per rejected call, the error state after an error) and the pointer checks
 //! ([`slice()`], [`slice_mut`], [`out_ref`], [`c_str`]; a NULL array is accepted only for length 0).
 //! FMI 2.0's `fmi2Component` and FMI 3.0's `fmi3Instance` are both `void*`, and both versions'
 //! status enums have the same values, so nothing here depends on the version.
@@ -41,8 +41,8 @@ unsafe fn instance_mut<'a, M: Model>(c: *mut c_void) -> Option<&'a mut Instance<
 
 /// The boundary of every function that acts on an instance: NULL component → `fmi2Error`
 /// (there is no logger to tell); state mask; `body`; any error is logged once with the
-/// function's name; a panic puts the instance in the error state of its interface
-/// ([`crate::state::Interface::error_state`]).
+/// function's name; an error status (a refused call, a failed one, a caught panic) puts the
+/// instance in the error state of its interface ([`crate::state::Interface::error_state`]).
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by an instantiate function of the same model and not
@@ -69,17 +69,16 @@ pub unsafe fn with_instance<M: Model>(
     });
     let result = match result {
         Ok(r) => r,
-        Err(panic) => {
-            inst.enter_error_state();
-            Err(FmiError::error(format!(
-                "internal error (panic): {panic}; the instance is now in state {:?}",
-                inst.state()
-            )))
-        }
+        Err(panic) => Err(FmiError::error(format!("internal error (panic): {panic}"))),
     };
     match result {
         Ok(()) => Status::Ok,
         Err(e) => {
+            // Both standards end the run on an error (crate::state, "The error state"); a
+            // discard leaves the instance as it was.
+            if matches!(e.status, Status::Error | Status::Fatal) {
+                inst.enter_error_state();
+            }
             // A logger that panics cannot unwind out of here; the status is returned anyway.
             let _ = guard(|| inst.log_error(func, &e));
             e.status

@@ -6,12 +6,17 @@
 //!
 //! # The error state
 //! Both standards end a run on an error: FMI 2.0 (section 2.1.3, `fmi2Error`: "the simulation
-//! cannot be continued with this FMU instance"; its state machines reach state *Error*) and
-//! FMI 3.0 (section 2.3.1: "if any function called in super state FMU State Settable returns
-//! fmi3Error, the FMU enters state Terminated"; FMI 3.0 has no Error state).
-//! [`Interface::error_state`] names the state of each version. The layer enters it after a
-//! caught panic; a call it refuses leaves the instance in the state it was in, which is more
-//! lenient than both standards (`docs/conformance.md`).
+//! cannot be continued with this FMU instance"; the state machines of sections 3.2.3 and
+//! 4.2.4 reach state *Error* from every state by an `fmi2Error` return) and FMI 3.0 (section
+//! 2.3.1: "if any function called in super state FMU State Settable returns fmi3Error, the FMU
+//! enters state Terminated"; FMI 3.0 has no Error state). [`Interface::error_state`] names the
+//! state each version enters; every call that returns an error status, including a call
+//! refused by its mask, enters it ([`crate::boundary::with_instance`]). The masks then allow
+//! what the tables allow there: getters for debugging, the FMU state functions (restore a
+//! state taken before), `Reset`, `FreeInstance`, `SetDebugLogging`; FMI 2.0's Error state
+//! also takes the partial and output derivatives, FMI 3.0's Terminated the same as after
+//! `fmi3Terminate`. `Reset` and a restored FMU state leave it. A discard (`fmi2Discard`,
+//! `fmi3Discard`) leaves the instance in the state it was in.
 
 /// Which FMI version and interface type an instance was created for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -76,8 +81,8 @@ pub enum FmiState {
     StepCanceled,
     /// After `fmi2Terminate`.
     Terminated,
-    /// FMI 2.0: after a caught panic. FMI 3.0 has no such state: its instances enter
-    /// `Terminated` instead ([`Interface::error_state`]).
+    /// FMI 2.0: after any call that returned `fmi2Error` (or a caught panic). FMI 3.0 has no
+    /// such state: its instances enter `Terminated` instead ([`Interface::error_state`]).
     Error,
     /// Not recoverable (never entered: instances are independent, so a failing instance is
     /// put in its error state).

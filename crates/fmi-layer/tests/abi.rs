@@ -148,6 +148,27 @@ impl Fmu {
     fn step(&self, t: f64, h: f64) -> u32 {
         unsafe { abi::do_step::<M>(self.c, t, h, 0) }
     }
+    /// An FMU state of the instance as it is now (freed with the instance).
+    fn save(&self) -> sys::fmi2FMUstate {
+        let mut s: sys::fmi2FMUstate = null_mut();
+        assert_eq!(unsafe { abi::get_fmu_state::<M>(self.c, &mut s) }, OK);
+        s
+    }
+    /// After an fmi2Error the instance is in state Error (FMI 2.0 section 2.1.3): a call not
+    /// allowed there is refused as an illegal call sequence. Restoring `saved`, an FMU state
+    /// taken before the error, brings the run back.
+    fn resume(&self, saved: sys::fmi2FMUstate) {
+        assert_eq!(
+            unsafe { abi::enter_initialization_mode::<M>(self.c) },
+            ERROR
+        );
+        assert!(
+            self.log.last().contains("called in state Error"),
+            "{}",
+            self.log.last()
+        );
+        assert_eq!(unsafe { abi::set_fmu_state::<M>(self.c, saved) }, OK);
+    }
 }
 
 #[test]
@@ -210,29 +231,38 @@ fn life_cycle_matches_closed_form() {
 #[test]
 fn misuse_is_rejected_and_changes_nothing() {
     let f = new_fmu();
+    let fresh = f.save();
     assert_eq!(f.step(0.0, 0.1), ERROR);
     assert_eq!(
         f.log.last(),
         "fmi2DoStep: illegal call sequence: called in state Instantiated"
     );
+    f.resume(fresh);
     assert_eq!(unsafe { abi::exit_initialization_mode::<M>(f.c) }, ERROR);
+    f.resume(fresh);
     assert_eq!(unsafe { abi::cancel_step::<M>(f.c) }, ERROR);
-    // The instance goes on.
+    f.resume(fresh);
+    // Restored, the instance goes on.
     f.init();
+    let ready = f.save();
     assert_eq!(
         unsafe { abi::setup_experiment::<M>(f.c, 0, 0.0, 0.0, 0, 0.0) },
         ERROR
     );
+    f.resume(ready);
     assert_eq!(f.step(0.5, 0.1), ERROR, "wrong communication point");
     assert!(
         f.log.last().contains("currentCommunicationPoint"),
         "{}",
         f.log.last()
     );
-    assert_eq!(f.step(0.0, 0.0), ERROR);
-    assert_eq!(f.step(0.0, f64::NAN), ERROR);
-    assert_eq!(f.step(0.0, -1.0), ERROR);
+    f.resume(ready);
+    for h in [0.0, f64::NAN, -1.0] {
+        assert_eq!(f.step(0.0, h), ERROR, "h = {h}");
+        f.resume(ready);
+    }
     assert_eq!(f.step(0.0, 0.1), OK);
+    let stepped = f.save();
     // Fixed parameter after initialization; output; calculated parameter.
     assert_eq!(f.set(vr::M, 2.0), ERROR);
     assert!(
@@ -242,13 +272,16 @@ fn misuse_is_rejected_and_changes_nothing() {
         "{}",
         f.log.last()
     );
+    f.resume(stepped);
     assert_eq!(f.set(vr::X, 2.0), ERROR);
     assert!(
         f.log.last().contains("x has causality output"),
         "{}",
         f.log.last()
     );
+    f.resume(stepped);
     assert_eq!(f.set(vr::F0, 2.0), ERROR);
+    f.resume(stepped);
     // Tunable parameter and input may be set.
     assert_eq!(
         unsafe { abi::set_integer::<M>(f.c, &vr::MAX_STEP_MS, 1, &500) },
@@ -259,7 +292,10 @@ fn misuse_is_rejected_and_changes_nothing() {
     let x = f.get(vr::X);
     assert_eq!(f.step(0.1, 1.0), DISCARD);
     assert_eq!(f.get(vr::X), x);
+    let failed = f.save();
     assert_eq!(f.step(0.1, 0.1), ERROR, "StepFailed: no further steps");
+    f.resume(failed);
+    // StepFailed allows fmi2Terminate (FMI 2.0 section 4.2.4).
     assert_eq!(unsafe { abi::terminate::<M>(f.c) }, OK);
 }
 
@@ -272,24 +308,30 @@ fn stop_time_is_enforced() {
         assert_eq!(abi::exit_initialization_mode::<M>(f.c), OK);
     }
     assert_eq!(f.step(0.0, 0.75), OK);
+    let at = f.save();
     assert_eq!(f.step(0.75, 0.5), ERROR);
     assert!(f.log.last().contains("stopTime"));
+    f.resume(at);
     assert_eq!(f.step(0.75, 0.25), OK);
 }
 
 #[test]
 fn bad_values_and_references() {
     let f = new_fmu();
+    let fresh = f.save();
     assert_eq!(f.set(vr::K, f64::NAN), ERROR);
     assert_eq!(f.log.last(), "fmi2SetReal: k = NaN is not finite");
+    f.resume(fresh);
     assert_eq!(f.set(vr::K, -1.0), ERROR);
     assert!(
         f.log.last().contains("k = -1 N/m is below its minimum"),
         "{}",
         f.log.last()
     );
+    f.resume(fresh);
     assert_eq!(f.set(99, 1.0), ERROR);
     assert_eq!(f.log.last(), "fmi2SetReal: unknown value reference 99");
+    f.resume(fresh);
     let mut i = 0;
     assert_eq!(
         unsafe { abi::get_integer::<M>(f.c, &vr::K, 1, &mut i) },
@@ -299,11 +341,13 @@ fn bad_values_and_references() {
         .log
         .last()
         .contains("variable k (value reference 1) is of type Real, not Integer"));
+    f.resume(fresh);
     assert_eq!(
         unsafe { abi::set_integer::<M>(f.c, &vr::MAX_STEP_MS, 1, &0) },
         ERROR
     );
     assert!(f.log.last().contains("below its minimum 1"));
+    f.resume(fresh);
     // All or nothing: the second value is bad, so the first is not applied either.
     let vrs = [vr::M, vr::K];
     let vals = [2.0, -5.0];
@@ -311,7 +355,9 @@ fn bad_values_and_references() {
         unsafe { abi::set_real::<M>(f.c, vrs.as_ptr(), 2, vals.as_ptr()) },
         ERROR
     );
+    // Read in state Error (allowed for debugging, FMI 2.0 section 4.2.4), before the restore.
     assert_eq!(f.get(vr::M), 1.0);
+    f.resume(fresh);
     let vals = [2.0, 5.0];
     assert_eq!(
         unsafe { abi::set_real::<M>(f.c, vrs.as_ptr(), 2, vals.as_ptr()) },
@@ -321,6 +367,7 @@ fn bad_values_and_references() {
     // Outputs cannot be read before initialization; parameters can.
     let mut x = 0.0;
     assert_eq!(unsafe { abi::get_real::<M>(f.c, &vr::X, 1, &mut x) }, ERROR);
+    f.resume(fresh);
     // Booleans: nonzero is true.
     assert_eq!(
         unsafe { abi::set_boolean::<M>(f.c, &vr::FROZEN, 1, &7) },
@@ -342,8 +389,10 @@ fn bad_values_and_references() {
         unsafe { abi::get_string::<M>(f.c, &vr::K, 1, &mut s) },
         ERROR
     );
+    f.resume(fresh);
     assert_eq!(unsafe { abi::get_string::<M>(f.c, &77, 1, &mut s) }, ERROR);
     assert_eq!(f.log.last(), "fmi2GetString: unknown value reference 77");
+    f.resume(fresh);
     assert_eq!(
         unsafe {
             abi::get_directional_derivative::<M>(f.c, null(), 0, null(), 0, null(), null_mut())
@@ -364,12 +413,21 @@ fn null_pointers() {
             OK,
             "nvr = 0 allows NULL arrays"
         );
+        let fresh = f.save();
         assert_eq!(abi::get_real::<M>(f.c, null(), 1, null_mut()), ERROR);
         assert_eq!(f.log.last(), "fmi2GetReal: vr is NULL but its length is 1");
+        f.resume(fresh);
         assert_eq!(abi::set_real::<M>(f.c, &vr::K, 1, null()), ERROR);
+        assert!(f.log.last().contains("is NULL"), "{}", f.log.last());
+        f.resume(fresh);
         assert_eq!(abi::get_fmu_state::<M>(f.c, null_mut()), ERROR);
+        assert!(f.log.last().contains("is NULL"), "{}", f.log.last());
+        f.resume(fresh);
         assert_eq!(abi::set_fmu_state::<M>(f.c, null_mut()), ERROR);
+        f.resume(fresh);
         assert_eq!(abi::set_debug_logging::<M>(f.c, 1, 1, null()), ERROR);
+        assert!(f.log.last().contains("is NULL"), "{}", f.log.last());
+        f.resume(fresh);
         let cb = callbacks(&f.log);
         let g = CString::new(guid::<M>()).unwrap();
         assert!(abi::instantiate::<M>(null(), 1, g.as_ptr(), null(), &cb, 0, 0).is_null());
@@ -488,14 +546,17 @@ fn fmu_state_roundtrip_bit_for_bit() {
         unsafe { abi::set_real_input_derivatives::<M>(f.c, &vr::F, 1, &1, &rate) },
         OK
     );
+    let ready = f.save();
     assert_eq!(
         unsafe { abi::set_real_input_derivatives::<M>(f.c, &vr::F, 1, &2, &rate) },
         ERROR
     );
+    f.resume(ready);
     assert_eq!(
         unsafe { abi::set_real_input_derivatives::<M>(f.c, &vr::X, 1, &1, &rate) },
         ERROR
     );
+    f.resume(ready);
     for n in 0..10 {
         assert_eq!(f.step(n as f64 * 0.1, 0.1), OK);
     }
@@ -536,6 +597,8 @@ fn fmu_state_roundtrip_bit_for_bit() {
         unsafe { abi::get_real_output_derivatives::<M>(f.c, &vr::X, 1, &2, &mut d) },
         ERROR
     );
+    // From here the instance is in state Error, where the output derivatives and the FMU
+    // state functions are still allowed (FMI 2.0 section 4.2.4): their own checks are tested.
     assert_eq!(
         unsafe { abi::get_real_output_derivatives::<M>(f.c, &vr::K, 1, &1, &mut d) },
         ERROR

@@ -291,6 +291,24 @@ impl Fmu {
             assert_eq!(abi::exit_initialization_mode::<M>(self.c), OK);
         }
     }
+    /// An FMU state of the instance as it is now (freed with the instance).
+    fn save(&self) -> sys::fmi2FMUstate {
+        let mut s: sys::fmi2FMUstate = null_mut();
+        assert_eq!(unsafe { abi::get_fmu_state::<M>(self.c, &mut s) }, OK);
+        s
+    }
+    /// After an fmi2Error the instance is in state Error (FMI 2.0 section 2.1.3): a setter is
+    /// refused as an illegal call sequence. Restoring `saved`, an FMU state taken before the
+    /// error, brings the run back.
+    fn resume(&self, saved: sys::fmi2FMUstate) {
+        assert_eq!(self.set1(NOTE, "in error"), ERROR);
+        assert!(
+            self.log.last().contains("called in state Error"),
+            "{}",
+            self.log.last()
+        );
+        assert_eq!(unsafe { abi::set_fmu_state::<M>(self.c, saved) }, OK);
+    }
 }
 
 /// The attribute `attr` of the first element `element` whose `name` is `name`, unescaped.
@@ -430,11 +448,13 @@ fn strings_round_trip_and_follow_the_state_rules() {
     assert_eq!(f.get(NOTE), NOTE_START);
     // A calculated output is not readable before initialization.
     let mut p: sys::fmi2String = null();
+    let fresh = f.save();
     assert_eq!(
         unsafe { abi::get_string::<M>(f.c, &JOINED, 1, &mut p) },
         ERROR
     );
     assert!(f.log.last().contains("joined"), "{}", f.log.last());
+    f.resume(fresh);
     // Non-ASCII UTF-8 goes through unchanged.
     assert_eq!(f.set1(LABEL, "/tmp/Grüße/DISCON.IN"), OK);
     assert_eq!(f.get(LABEL), "/tmp/Grüße/DISCON.IN");
@@ -443,6 +463,7 @@ fn strings_round_trip_and_follow_the_state_rules() {
     assert_eq!(f.set(&[LABEL, NOTE], &[a.as_ptr(), b.as_ptr()]), OK);
     f.init();
     assert_eq!(f.get(JOINED), "A|");
+    let ready = f.save();
     // After initialization: the fixed parameter is refused, the tunable one accepted.
     assert_eq!(f.set1(LABEL, "late"), ERROR);
     assert!(
@@ -453,6 +474,7 @@ fn strings_round_trip_and_follow_the_state_rules() {
         f.log.last()
     );
     assert_eq!(f.get(LABEL), "A");
+    f.resume(ready);
     assert_eq!(f.set1(NOTE, "tuned"), OK);
     assert_eq!(f.get(JOINED), "A|tuned");
     // An output cannot be set.
@@ -463,6 +485,7 @@ fn strings_round_trip_and_follow_the_state_rules() {
 #[test]
 fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
     let f = new_fmu();
+    let fresh = f.save();
     let good = CString::new("good").unwrap();
     // NULL arrays with n > 0.
     assert_eq!(
@@ -473,6 +496,7 @@ fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
         f.log.last(),
         "fmi2SetString: vr is NULL but its length is 1"
     );
+    f.resume(fresh);
     assert_eq!(
         unsafe { abi::set_string::<M>(f.c, &LABEL, 1, null()) },
         ERROR
@@ -481,6 +505,7 @@ fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
         f.log.last(),
         "fmi2SetString: value is NULL but its length is 1"
     );
+    f.resume(fresh);
     assert_eq!(
         unsafe { abi::get_string::<M>(f.c, &LABEL, 1, null_mut()) },
         ERROR
@@ -489,6 +514,7 @@ fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
         f.log.last(),
         "fmi2GetString: value is NULL but its length is 1"
     );
+    f.resume(fresh);
     // Empty calls are fine, with or without arrays.
     assert_eq!(unsafe { abi::set_string::<M>(f.c, null(), 0, null()) }, OK);
     assert_eq!(
@@ -502,6 +528,7 @@ fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
         "fmi2SetString: note: value[1] is a NULL string"
     );
     assert_eq!(f.get(LABEL), "plain");
+    f.resume(fresh);
     // Invalid UTF-8.
     let latin1 = CString::new(vec![b'G', 0xfc, b'r']).unwrap();
     assert_eq!(f.set(&[NOTE], &[latin1.as_ptr()]), ERROR);
@@ -509,10 +536,12 @@ fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
         f.log.last(),
         "fmi2SetString: note: value is not valid UTF-8 (invalid byte at offset 1)"
     );
+    f.resume(fresh);
     // Too long: STRING_MAX_BYTES is accepted, one more byte is not.
     let longest = "x".repeat(STRING_MAX_BYTES);
     assert_eq!(f.set1(NOTE, &longest), OK);
     assert_eq!(f.get(NOTE), longest);
+    let longest_set = f.save();
     let too_long = "y".repeat(STRING_MAX_BYTES + 1);
     assert_eq!(f.set1(NOTE, &too_long), ERROR);
     assert_eq!(
@@ -523,23 +552,28 @@ fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
         )
     );
     assert_eq!(f.get(NOTE), longest);
+    f.resume(longest_set);
     // Type mismatches both ways, unknown value references.
     assert_eq!(f.set1(X, "1.0"), ERROR);
     assert_eq!(
         f.log.last(),
         "fmi2SetString: variable x (value reference 4) is of type Real, not String"
     );
+    f.resume(fresh);
     let mut r = 0.0;
     assert_eq!(unsafe { abi::get_real::<M>(f.c, &LABEL, 1, &mut r) }, ERROR);
     assert_eq!(
         f.log.last(),
         "fmi2GetReal: variable label (value reference 1) is of type String, not Real"
     );
+    f.resume(fresh);
     assert_eq!(f.set1(99, "a"), ERROR);
     assert_eq!(f.log.last(), "fmi2SetString: unknown value reference 99");
+    f.resume(fresh);
     let mut p: sys::fmi2String = null();
     assert_eq!(unsafe { abi::get_string::<M>(f.c, &99, 1, &mut p) }, ERROR);
     assert_eq!(f.log.last(), "fmi2GetString: unknown value reference 99");
+    f.resume(fresh);
     assert!(p.is_null(), "nothing is written on error");
     // The model refuses a value: the variable is named, nothing of the call is applied.
     let refused = CString::new("refused").unwrap();
@@ -551,6 +585,7 @@ fn misuse_returns_fmi2error_naming_the_variable_and_changes_nothing() {
         f.log.last(),
         "fmi2SetString: note: the model refuses \"refused\""
     );
+    f.resume(fresh);
     assert_eq!(f.get(LABEL), "plain");
 }
 
@@ -669,6 +704,22 @@ fn the_fmi3_front_checks_counts_and_the_same_rules() {
         OK
     );
     assert_eq!(get(LABEL), "three");
+    // After an fmi3Error the instance is Terminated (FMI 3.0 section 2.3.1), where setters are
+    // refused; restoring an FMU state taken before brings the run back.
+    let mut saved: sys::fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { abi::get_fmu_state::<M>(c, &mut saved) }, OK);
+    let resume = || {
+        assert_eq!(
+            unsafe { abi3::set_string::<M>(c, &LABEL, 1, &v.as_ptr(), 1) },
+            ERROR
+        );
+        assert!(
+            log.last().contains("called in state Terminated"),
+            "{}",
+            log.last()
+        );
+        assert_eq!(unsafe { abi::set_fmu_state::<M>(c, saved) }, OK);
+    };
     // nValues must equal nValueReferences (every variable is a scalar).
     assert_eq!(
         unsafe { abi3::set_string::<M>(c, &LABEL, 1, &v.as_ptr(), 2) },
@@ -680,6 +731,7 @@ fn the_fmi3_front_checks_counts_and_the_same_rules() {
         "{}",
         log.last()
     );
+    resume();
     assert_eq!(
         unsafe { abi3::set_string::<M>(c, &LABEL, 1, &null(), 1) },
         ERROR
@@ -688,6 +740,7 @@ fn the_fmi3_front_checks_counts_and_the_same_rules() {
         log.last(),
         "fmi3SetString: label: value[0] is a NULL string"
     );
+    resume();
     unsafe {
         assert_eq!(
             abi3::enter_initialization_mode::<M>(c, false, 0.0, 0.0, false, 0.0),

@@ -37,8 +37,9 @@ impl<M: Model> Instance<M> {
             }
             Err(e) => {
                 let e = FmiError::from(e);
-                // A refused step (fmi2Error) changes nothing and the instance goes on; a step the
-                // model could not complete (fmi2Discard) ends in StepFailed, as the standard says.
+                // A refused step (fmi2Error) leaves the model at the last communication point
+                // and the boundary puts the instance in its error state; a step the model could
+                // not complete (fmi2Discard) ends in StepFailed, as the standard says.
                 if e.status == Status::Discard {
                     self.layer.last_step = e.status;
                     // FMI 3.0 has no StepFailed state: the instance stays in Step Mode at the

@@ -11,10 +11,15 @@
 //!
 //! # Behaviour
 //! - Every function has a mask of the states it may be called in ([`Func::mask`]); a call in any
-//!   other state is rejected with `fmi2Error` and changes nothing.
+//!   other state is rejected with an error status.
+//! - Every error status ends the run as the standards say: the instance enters the error state
+//!   of its interface (FMI 2.0: Error; FMI 3.0: Terminated; see [`crate::state`]), where only
+//!   getters, the FMU state functions, reset, free and the logging switch are allowed; a
+//!   restored FMU state or `Reset` leaves it. The model keeps its values from before the
+//!   failed call.
 //! - A rejected `fmi2Set*` call with several values changes none of them. A value outside its
 //!   variable's min/max is `fmi3Discard` in FMI 3.0 (section 2.2.3 names min/max violations as
-//!   the use of `fmi3Discard`) and `fmi2Error` in FMI 2.0.
+//!   the use of `fmi3Discard`; the run may go on) and `fmi2Error` in FMI 2.0.
 //! - String values are UTF-8 without NUL bytes, at most
 //!   [`STRING_MAX_BYTES`](crate::table::STRING_MAX_BYTES) long; a NULL string, invalid UTF-8 or
 //!   a longer value is refused with a message naming the variable.
@@ -23,14 +28,12 @@
 //!   `currentCommunicationPoint + communicationStepSize`, so importers that compute the
 //!   communication points as `t0 + n*h` or by summing `h` are both accepted.
 //! - A step after which a Real output of the model is not finite (an overflow, e.g. from an
-//!   absurd step size) is refused with `fmi2Error` and the instance stays at the last
-//!   communication point, unchanged.
+//!   absurd step size) is refused with an error; the model stays at the last communication
+//!   point.
 //! - A model `Discard` from `do_step` returns `fmi2Discard` and moves to `StepFailed` (the
 //!   model's values stay those of the last communication point; `fmi2GetBooleanStatus(
 //!   fmi2Terminated)` is false, the importer may reset, restore a state or terminate); FMI 3.0
-//!   has no StepFailed, so there the instance stays in Step Mode. A caught panic moves the
-//!   instance to its error state ([`Interface::error_state`]), from which only getters, state
-//!   restore, reset and free are allowed.
+//!   has no StepFailed, so there the instance stays in Step Mode.
 //! - FMI 3.0 `fmi3SetTime` refuses a time below startTime, the second-last
 //!   `fmi3CompletedIntegratorStep` or the last `fmi3EnterEventMode` (section 3.2.1).
 //!
@@ -244,14 +247,26 @@ impl<M: Model> Instance<M> {
             ))
         } else {
             FmiError::error(format!(
-                "illegal call sequence: called in state {:?}",
-                self.layer.state
+                "illegal call sequence: called in state {:?}{}",
+                self.layer.state,
+                self.error_state_note()
             ))
         }
     }
 
-    /// Enter the error state of the interface ([`Interface::error_state`]): after a caught
-    /// panic.
+    /// Why an instance in FMI 2.0's Error state refuses a call (empty elsewhere: FMI 3.0's
+    /// error state is Terminated, whose refusals need no note).
+    fn error_state_note(&self) -> &'static str {
+        if self.layer.state == FmiState::Error {
+            ", entered after an earlier fmi2Error (FMI 2.0 section 2.1.3): restore an FMU state \
+             taken before, or call fmi2Reset or fmi2FreeInstance"
+        } else {
+            ""
+        }
+    }
+
+    /// Enter the error state of the interface ([`Interface::error_state`]): after any call
+    /// that returned `fmi2Error` / `fmi3Error`, and after a caught panic.
     pub fn enter_error_state(&mut self) {
         self.layer.state = self.iface.error_state();
     }
