@@ -8,7 +8,8 @@
  *                     IEEE-754 bit pattern, so that two platforms' runs compare with cmp
  *          state      FMU state get/set and serialization: a restored state replays bit for
  *                     bit; a corrupted blob is rejected; prints the blob
- *          misuse     bad calls: fmi2Error with a log message, the instance goes on
+ *          misuse     bad calls: fmi2Error with a log message and state Error; a restored
+ *                     FMU state resumes the run
  * Exit status 0 when every check holds, 1 when one failed, 2 when the library does not load.
  * The value references are those of modelDescription.xml; the script checks them there. */
 #include <stdarg.h>
@@ -257,34 +258,48 @@ static void misuse(void) {
     CHECK(c != NULL);
     if (!c) return;
     fmi2Real y[7];
-    int before = messages;
-    CHECK(api_fmi2DoStep(c, 0, 1e-3, fmi2True) == fmi2Error); /* not initialized */
+    int before = messages, rejected = 0;
+    fmi2FMUstate saved = NULL;
+    /* Every rejected call is fmi2Error and puts the instance in state Error (FMI 2.0 section
+     * 2.1.3), where `probe`, allowed before, is refused too; restoring the FMU state taken
+     * before the call resumes the run. */
+#define REJECTED(call, probe) do { \
+        CHECK((call) == fmi2Error); rejected++; \
+        CHECK((probe) == fmi2Error); \
+        CHECK(api_fmi2SetFMUstate(c, saved) == fmi2OK); \
+    } while (0)
+#define INSTANTIATED_PROBE api_fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0)
+#define STEP_PROBE api_fmi2DoStep(c, 0, 1e-3, fmi2True)
+    CHECK(api_fmi2GetFMUstate(c, &saved) == fmi2OK);
+    REJECTED(api_fmi2DoStep(c, 0, 1e-3, fmi2True), INSTANTIATED_PROBE); /* not initialized */
     CHECK(api_fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) == fmi2OK);
     CHECK(api_fmi2EnterInitializationMode(c) == fmi2OK);
     CHECK(api_fmi2ExitInitializationMode(c) == fmi2OK);
+    CHECK(api_fmi2GetFMUstate(c, &saved) == fmi2OK); /* overwrites the saved state (section 2.1.8) */
     const fmi2Real nan = strtod("nan", NULL), inf = strtod("inf", NULL);
-    CHECK(api_fmi2SetReal(c, INPUTS, 1, &nan) == fmi2Error);
-    CHECK(api_fmi2SetReal(c, INPUTS, 1, &inf) == fmi2Error);
+    REJECTED(api_fmi2SetReal(c, INPUTS, 1, &nan), STEP_PROBE);
+    REJECTED(api_fmi2SetReal(c, INPUTS, 1, &inf), STEP_PROBE);
     const fmi2ValueReference unknown = 9999;
-    CHECK(api_fmi2GetReal(c, &unknown, 1, y) == fmi2Error);
-    CHECK(api_fmi2GetReal(c, NULL, 7, y) == fmi2Error);
-    CHECK(api_fmi2GetReal(c, OUTPUTS, 7, NULL) == fmi2Error);
-    CHECK(api_fmi2DoStep(c, 0, -1, fmi2True) == fmi2Error);
-    CHECK(api_fmi2DoStep(c, 0, nan, fmi2True) == fmi2Error);
-    CHECK(api_fmi2DoStep(c, 5.0, 1e-3, fmi2True) == fmi2Error); /* not the current time */
+    REJECTED(api_fmi2GetReal(c, &unknown, 1, y), STEP_PROBE);
+    REJECTED(api_fmi2GetReal(c, NULL, 7, y), STEP_PROBE);
+    REJECTED(api_fmi2GetReal(c, OUTPUTS, 7, NULL), STEP_PROBE);
+    REJECTED(api_fmi2DoStep(c, 0, -1, fmi2True), STEP_PROBE);
+    REJECTED(api_fmi2DoStep(c, 0, nan, fmi2True), STEP_PROBE);
+    REJECTED(api_fmi2DoStep(c, 5.0, 1e-3, fmi2True), STEP_PROBE); /* not the current time */
     const fmi2ValueReference model = VR_MODEL;
     const fmi2Integer three = 3;
-    CHECK(api_fmi2SetInteger(c, &model, 1, &three) == fmi2Error); /* fixed after initialization */
-    CHECK(api_fmi2GetDirectionalDerivative(c, &unknown, 1, INPUTS, 1, y, y) == fmi2Error);
-    CHECK(api_fmi2GetFMUstate(c, NULL) == fmi2Error);
-    CHECK(api_fmi2SetFMUstate(c, NULL) == fmi2Error);
-    CHECK(api_fmi2DeSerializeFMUstate(c, NULL, 10, NULL) == fmi2Error);
+    REJECTED(api_fmi2SetInteger(c, &model, 1, &three), STEP_PROBE); /* fixed after initialization */
+    REJECTED(api_fmi2GetDirectionalDerivative(c, &unknown, 1, INPUTS, 1, y, y), STEP_PROBE);
+    REJECTED(api_fmi2GetFMUstate(c, NULL), STEP_PROBE);
+    REJECTED(api_fmi2SetFMUstate(c, NULL), STEP_PROBE);
+    REJECTED(api_fmi2DeSerializeFMUstate(c, NULL, 10, NULL), STEP_PROBE);
     CHECK(api_fmi2DoStep(NULL, 0, 1e-3, fmi2True) == fmi2Error);
     CHECK(api_fmi2GetReal(NULL, OUTPUTS, 7, y) == fmi2Error);
-    CHECK(messages > before + 10); /* each rejected call logged why */
-    /* after all that, the instance steps on */
+    CHECK(messages >= before + 2 * rejected); /* each rejected call and each probe logged why */
+    /* restored after each, the instance steps on */
     CHECK(api_fmi2DoStep(c, 0, 1e-3, fmi2True) == fmi2OK);
     CHECK(api_fmi2GetReal(c, OUTPUTS, 7, y) == fmi2OK);
+    CHECK(api_fmi2FreeFMUstate(c, &saved) == fmi2OK);
     api_fmi2FreeInstance(c);
 }
 

@@ -13,7 +13,8 @@
  *                     pattern, so that two platforms' runs compare with cmp
  *          state      FMU state get/set and serialization: a restored state replays bit for
  *                     bit; a corrupted blob is rejected; prints the blob
- *          misuse     bad calls: fmi3Error with a log message, the instance goes on
+ *          misuse     bad calls: fmi3Error with a log message, Terminated; a restored FMU
+ *                     state resumes the run
  * Exit status 0 when every check holds, 1 when one failed, 2 when the library does not load.
  * The value references are those of modelDescription.xml; the script checks them there.
  * FMI 3.0 Co-Simulation has no input derivatives (fmi2SetRealInputDerivatives has no
@@ -363,10 +364,20 @@ static void misuse(void) {
     fmi3Boolean event, terminate, early;
     fmi3Float64 reached;
     int before = messages, rejected = 0;
-#define REJECTED(call) do { CHECK((call) == fmi3Error); rejected++; } while (0)
+    fmi3FMUState saved = NULL;
+    /* Every rejected call is fmi3Error and makes the instance Terminated (FMI 3.0 section
+     * 2.3.1), where fmi3Terminate is refused; restoring the FMU state taken before the call
+     * resumes the run. */
+#define REJECTED(call) do { \
+        CHECK((call) == fmi3Error); rejected++; \
+        CHECK(api_fmi3Terminate(c) == fmi3Error); \
+        CHECK(api_fmi3SetFMUState(c, saved) == fmi3OK); \
+    } while (0)
+    CHECK(api_fmi3GetFMUState(c, &saved) == fmi3OK);
     REJECTED(api_fmi3DoStep(c, 0, 1e-3, fmi3True, &event, &terminate, &early, &reached)); /* not initialized */
     CHECK(api_fmi3EnterInitializationMode(c, fmi3False, 0, 0, fmi3False, 0) == fmi3OK);
     CHECK(api_fmi3ExitInitializationMode(c) == fmi3OK);
+    CHECK(api_fmi3GetFMUState(c, &saved) == fmi3OK); /* overwrites the saved state */
     REJECTED(api_fmi3ExitInitializationMode(c)); /* not in Initialization Mode any more */
     const fmi3Float64 nan = strtod("nan", NULL), inf = strtod("inf", NULL);
     REJECTED(api_fmi3SetFloat64(c, INPUTS, 1, &nan, 1));
@@ -390,13 +401,14 @@ static void misuse(void) {
     REJECTED(api_fmi3GetFMUState(c, NULL));
     REJECTED(api_fmi3SetFMUState(c, NULL));
     REJECTED(api_fmi3DeserializeFMUState(c, NULL, 10, NULL));
-    REJECTED(api_fmi3DoStep(NULL, 0, 1e-3, fmi3True, &event, &terminate, &early, &reached));
-    REJECTED(api_fmi3GetFloat64(NULL, OUTPUTS, 7, y, 7));
-    /* each rejected call on the instance logged why (the two with a NULL instance cannot) */
-    CHECK(messages >= before + rejected - 2);
-    /* after all that, the instance steps on */
+    CHECK(api_fmi3DoStep(NULL, 0, 1e-3, fmi3True, &event, &terminate, &early, &reached) == fmi3Error);
+    CHECK(api_fmi3GetFloat64(NULL, OUTPUTS, 7, y, 7) == fmi3Error);
+    /* each rejected call and each refused fmi3Terminate logged why */
+    CHECK(messages >= before + 2 * rejected);
+    /* restored after each, the instance steps on */
     step(c, 0, 1e-3, NULL);
     CHECK(api_fmi3GetFloat64(c, OUTPUTS, 7, y, 7) == fmi3OK);
+    CHECK(api_fmi3FreeFMUState(c, &saved) == fmi3OK);
     api_fmi3FreeInstance(c);
 }
 

@@ -115,6 +115,15 @@ class Slave:
     def messages_since(self, n):
         return self.messages[n:]
 
+    def resume(self, state):
+        """After an fmi2Error the instance is in state Error (FMI 2.0 section 2.1.3): it refuses
+        fmi2EnterInitializationMode as an illegal call sequence, and restoring ``state``, an FMU
+        state taken before the error, brings the run back."""
+        n = len(self.messages)
+        assert call_status(self.fmu.enterInitializationMode) == FMI2_ERROR
+        assert any("called in state Error" in m for (_, _, m) in self.messages[n:]), self.messages[n:]
+        self.fmu.setFMUstate(state)
+
 
 def call_status(fn, *args, **kwargs):
     """The FMI status of a call: 0 (OK) when fmpy does not raise, else the status it raised with."""

@@ -121,7 +121,10 @@ class Instance:
         return np.array(cols).T
 
     def free(self):
-        self.fmu.terminate()
+        # An instance that returned fmi2Error is in state Error (FMI 2.0 section 2.1.3), where
+        # fmi2Terminate is not allowed: it is freed at once.
+        if not getattr(self, "ended_by_error", False):
+            self.fmu.terminate()
         self.fmu.freeInstance()
 
 
@@ -357,6 +360,9 @@ def test_bad_calls_are_errors_with_a_message(make, me):
         errors = [m for s, m in f.messages if s == FMI2_ERROR]
         assert any("fmi2GetDirectionalDerivative" in m for m in errors), f"{why}: {f.messages}"
         assert any(needle.lower() in m.lower() for m in errors), f"{why}: no '{needle}' in {errors}"
+    # the partial derivatives stay allowed in state Error (FMI 2.0 sections 3.2.3, 4.2.4), so each
+    # case above met the argument checks; the run itself has ended
+    f.ended_by_error = True
 
 
 @pytest.mark.parametrize("model", [1, 2], ids=["two-mass", "full"])

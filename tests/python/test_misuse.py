@@ -1,5 +1,7 @@
 """Misuse: each bad value, call or sequence gets the documented status (fmi2Error) and a logger
-message naming the function, the variable and the reason; the instance goes on unchanged."""
+message naming the function, the variable and the reason, and ends the run as FMI 2.0 says
+(section 2.1.3: the instance is in state Error). Restored to an FMU state taken before the bad
+call, the instance goes on exactly as if the call had not been made."""
 
 import math
 
@@ -33,10 +35,12 @@ def reference_outputs(slave_factory, steps, **init):
 
 def test_do_step_before_initialization(slave_factory):
     s = slave_factory()
+    fresh = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.doStep, 0.0, H) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2DoStep", "Instantiated")
-    # the instance is still usable
+    # restored, the instance is usable again
+    s.resume(fresh)
     s.init(model=1)
     s.fmu.doStep(0.0, H)
 
@@ -45,9 +49,11 @@ def test_do_step_in_initialization_mode(slave_factory):
     s = slave_factory()
     s.fmu.setupExperiment(startTime=0.0)
     s.fmu.enterInitializationMode()
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.doStep, 0.0, H) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2DoStep")
+    s.resume(saved)
     s.fmu.exitInitializationMode()
     s.fmu.doStep(0.0, H)
 
@@ -99,10 +105,12 @@ def test_non_finite_input_is_rejected_and_previous_value_kept(slave_factory, vr,
     s.init(model=2, Q1=q1, Q2=q2)
     for k in range(10):
         s.fmu.doStep(k * H, H)
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.setReal, [vr["Q1"]], [bad]) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2SetReal", "Q1")
-    assert s.real("Q1") == q1
+    assert s.real("Q1") == q1  # readable in state Error
+    s.resume(saved)
     for k in range(10, 20):
         s.fmu.doStep(k * H, H)
     assert s.outputs() == ref
@@ -111,12 +119,15 @@ def test_non_finite_input_is_rejected_and_previous_value_kept(slave_factory, vr,
 def test_non_finite_input_derivative_is_rejected(slave_factory, vr):
     s = slave_factory()
     s.init(model=1)
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.setRealInputDerivatives, [vr["Q2"]], [1], [math.nan]) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2SetRealInputDerivatives", "Q2")
+    s.resume(saved)
     n = len(s.messages)
     assert call_status(s.fmu.setRealInputDerivatives, [vr["Q1"]], [2], [1.0]) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2SetRealInputDerivatives", "Q1", "order")
+    s.resume(saved)
     n = len(s.messages)
     assert call_status(s.fmu.setRealInputDerivatives, [vr["M"]], [1], [1.0]) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2SetRealInputDerivatives", "M")
@@ -135,17 +146,26 @@ def test_batch_set_with_one_bad_value_changes_nothing(slave_factory, vr):
 def test_non_positive_inertia_is_rejected(slave_factory, vr, value):
     s = slave_factory()
     s.fmu.setupExperiment(startTime=0.0)
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.setReal, [vr["J_rotor"]], [value]) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2SetReal", "J_rotor")
     assert s.real("J_rotor") == 2.95e6
+    s.resume(saved)
     s.fmu.enterInitializationMode()
     s.fmu.exitInitializationMode()
 
 
 @pytest.mark.parametrize(
     "name,value",
-    [("k_s", -1.0), ("k_s", 0.0), ("m_planet", -1.0), ("beta", -1e-3), ("J_gen", 0.0), ("D1", 0.05)],
+    [
+        ("k_s", -1.0),
+        ("k_s", 0.0),
+        ("m_planet", -1.0),
+        ("beta", -1e-3),
+        ("J_gen", 0.0),
+        ("D1", 0.05),
+    ],
 )
 def test_bad_real_parameter_is_rejected(slave_factory, vr, name, value):
     s = slave_factory()
@@ -165,7 +185,10 @@ def test_bad_real_parameter_is_rejected(slave_factory, vr, name, value):
     assert_error_logged(s, n, name)
 
 
-@pytest.mark.parametrize("name,value", [("model", 3), ("model", 0), ("solver", 7), ("n_planets", 0), ("z_sun", 0)])
+@pytest.mark.parametrize(
+    "name,value",
+    [("model", 3), ("model", 0), ("solver", 7), ("n_planets", 0), ("z_sun", 0)],
+)
 def test_bad_integer_parameter_is_rejected(slave_factory, vr, name, value):
     s = slave_factory()
     n = len(s.messages)
@@ -175,15 +198,17 @@ def test_bad_integer_parameter_is_rejected(slave_factory, vr, name, value):
 
 def test_cross_parameter_bound_checked_at_exit_initialization(slave_factory, vr):
     """z_ring must exceed z_planet: z_planet = 200 alone is accepted (its bound involves another
-    parameter), and exiting initialization then fails naming the variables; the instance stays
-    in initialization mode and goes on once the value is fixed."""
+    parameter), and exiting initialization then fails naming the variables; restored to the
+    state in initialization mode, the instance goes on once the value is fixed."""
     s = slave_factory()
     s.fmu.setupExperiment(startTime=0.0)
     s.set(z_planet=200)
     s.fmu.enterInitializationMode()
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.exitInitializationMode) == FMI2_ERROR
     assert_error_logged(s, n, "fmi2ExitInitializationMode", "z_ring", "z_planet")
+    s.resume(saved)
     s.set(z_planet=43)
     s.fmu.exitInitializationMode()
     s.fmu.doStep(0.0, H)
@@ -191,7 +216,10 @@ def test_cross_parameter_bound_checked_at_exit_initialization(slave_factory, vr)
 
 @pytest.mark.parametrize(
     "first,second",
-    [(("z_planet", "Integer", 30), ("z_ring", "Integer", 40)), (("D", "Real", 0.02), ("D1", "Real", 0.05))],
+    [
+        (("z_planet", "Integer", 30), ("z_ring", "Integer", 40)),
+        (("D", "Real", 0.02), ("D1", "Real", 0.05)),
+    ],
     ids=["z_planet-then-z_ring", "D-then-D1"],
 )
 def test_cross_parameter_bound_uses_values_already_set(slave_factory, vr, first, second):
@@ -207,6 +235,7 @@ def test_cross_parameter_bound_uses_values_already_set(slave_factory, vr, first,
 def test_unknown_value_reference(slave_factory):
     s = slave_factory()
     s.init()
+    saved = s.fmu.getFMUstate()
     for fn, args in [
         (s.fmu.getReal, ([99999],)),
         (s.fmu.setReal, ([99999], [1.0])),
@@ -216,6 +245,7 @@ def test_unknown_value_reference(slave_factory):
         n = len(s.messages)
         assert call_status(fn, *args) == FMI2_ERROR
         assert_error_logged(s, n, "99999")
+        s.resume(saved)
 
 
 def test_wrong_type_for_value_reference(slave_factory, vr):
@@ -235,33 +265,52 @@ def test_setting_an_output_or_calculated_parameter(slave_factory, vr, name):
     assert_error_logged(s, n, "fmi2SetReal", name)
 
 
-@pytest.mark.parametrize("name,kind,value", [("k_s", "Real", 2e9), ("J_rotor", "Real", 1e6), ("model", "Integer", 1), ("preload", "Boolean", True)])
+@pytest.mark.parametrize(
+    "name,kind,value",
+    [
+        ("k_s", "Real", 2e9),
+        ("J_rotor", "Real", 1e6),
+        ("model", "Integer", 1),
+        ("preload", "Boolean", True),
+    ],
+)
 def test_setting_a_fixed_parameter_after_initialization(slave_factory, vr, name, kind, value):
     ref = reference_outputs(slave_factory, 10)
     s = slave_factory()
     s.init()
     for k in range(5):
         s.fmu.doStep(k * H, H)
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
-    setter = {"Real": s.fmu.setReal, "Integer": s.fmu.setInteger, "Boolean": s.fmu.setBoolean}[kind]
+    setter = {
+        "Real": s.fmu.setReal,
+        "Integer": s.fmu.setInteger,
+        "Boolean": s.fmu.setBoolean,
+    }[kind]
     assert call_status(setter, [vr[name]], [value]) == FMI2_ERROR
     assert_error_logged(s, n, name)
+    s.resume(saved)
     for k in range(5, 10):
         s.fmu.doStep(k * H, H)
     assert s.outputs() == ref
 
 
-@pytest.mark.parametrize("t,h", [(0.5, H), (-H, H), (5 * H, 0.0), (5 * H, -H), (5 * H, math.nan), (math.nan, H)])
+@pytest.mark.parametrize(
+    "t,h",
+    [(0.5, H), (-H, H), (5 * H, 0.0), (5 * H, -H), (5 * H, math.nan), (math.nan, H)],
+)
 def test_do_step_with_wrong_communication_point_or_step(slave_factory, t, h):
     ref = reference_outputs(slave_factory, 10, Q1=768.7e3)
     s = slave_factory()
     s.init(Q1=768.7e3)
     for k in range(5):
         s.fmu.doStep(k * H, H)
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.doStep, t, h) == FMI2_ERROR
     word = "communicationStepSize" if (t == 5 * H) else "currentCommunicationPoint"
     assert_error_logged(s, n, "fmi2DoStep", word)
+    s.resume(saved)
     for k in range(5, 10):
         s.fmu.doStep(k * H, H)
     assert s.outputs() == ref
@@ -323,7 +372,12 @@ def test_corrupt_serialized_state_is_rejected(slave_factory):
     st = s.fmu.getFMUstate()
     blob = bytearray(s.fmu.serializeFMUstate(st))
     before = s.outputs()
-    for bad in [bytes(blob[: len(blob) // 2]), bytes(blob[:-1]) + bytes([blob[-1] ^ 1]), b"", b"garbage" * 10]:
+    for bad in [
+        bytes(blob[: len(blob) // 2]),
+        bytes(blob[:-1]) + bytes([blob[-1] ^ 1]),
+        b"",
+        b"garbage" * 10,
+    ]:
         if not bad:
             continue
         mid = bytearray(bad)
@@ -333,6 +387,9 @@ def test_corrupt_serialized_state_is_rejected(slave_factory):
         assert call_status(s.fmu.deSerializeFMUstate, bytes(mid)) == FMI2_ERROR
         assert errors(s, n), "no message for a corrupt FMU state"
     assert s.outputs() == before
+    # state Error after the first refusal (deserializing stays allowed there); the state taken
+    # before brings the run back
+    s.resume(st)
     s.fmu.doStep(H, H)
 
 

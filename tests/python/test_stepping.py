@@ -37,9 +37,11 @@ def test_nonzero_start_time(slave_factory, start_values):
     s = slave_factory()
     t0 = 1234.5
     s.init(start_time=t0, model=1, Q1=Q1, Q2=Q2)
+    saved = s.fmu.getFMUstate()
     n = len(s.messages)
     assert call_status(s.fmu.doStep, 0.0, 1e-3) == FMI2_ERROR
     assert any("currentCommunicationPoint" in m for _, _, m in s.messages[n:])
+    s.resume(saved)  # the error ended the run (FMI 2.0 section 2.1.3); the restore resumes it
     t = t0
     for k in range(100):
         s.fmu.doStep(t0 + k * 1e-3, 1e-3)  # communication points as t0 + n h
@@ -55,9 +57,11 @@ def test_fmu_state_of_another_instance_is_rejected(slave_factory):
     a.init()
     b.init()
     st = a.fmu.getFMUstate()
+    own = b.fmu.getFMUstate()
     n = len(b.messages)
     assert call_status(b.fmu.setFMUstate, st) == FMI2_ERROR
     assert any(st_ == FMI2_ERROR for st_, _, _ in b.messages[n:])
+    b.resume(own)  # the error ended the run (FMI 2.0 section 2.1.3); its own state resumes it
     b.fmu.doStep(0.0, 1e-3)
 
 

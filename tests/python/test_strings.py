@@ -198,27 +198,44 @@ def test_misuse_is_fmi2error_naming_the_variable_and_sets_nothing(fmu2):
         v = s.fmu.getString([vr])[0]
         return v.decode() if isinstance(v, bytes) else v
 
+    # each refusal is fmi2Error and puts the instance in state Error (FMI 2.0 section 2.1.3),
+    # where the getters still answer; a restore of the state taken before resumes the run
+    saved = [s.fmu.getFMUstate()]
+
+    def back():
+        n = len(s.messages)
+        assert _raw_set_string(s, [infile], [b"in state Error"]) == FMI2_ERROR
+        assert "called in state Error" in s.messages[-1][2], s.messages[n:]
+        s.fmu.setFMUstate(saved[0])
+
     # a NULL element, after a good one: refused, named, and the good one not applied
     assert _raw_set_string(s, [lib, infile], [b"/a/libdiscon.so", None]) == FMI2_ERROR
     assert last() == "fmi2SetString: discon_infile: value[1] is a NULL string"
     assert value(lib) == ""
+    back()
     # not UTF-8 (Latin-1 ü)
     assert _raw_set_string(s, [infile], [b"/tmp/Gr\xfc\xdfe/DISCON.IN"]) == FMI2_ERROR
     assert last() == ("fmi2SetString: discon_infile: value is not valid UTF-8 "
                       "(invalid byte at offset 7)")
+    back()
     # the length limit, in bytes
     assert _raw_set_string(s, [infile], [b"x" * STRING_MAX_BYTES]) == FMI2_OK
+    saved[0] = s.fmu.getFMUstate()
     assert _raw_set_string(s, [infile], [b"y" * (STRING_MAX_BYTES + 1)]) == FMI2_ERROR
     assert last() == (f"fmi2SetString: discon_infile: value of {STRING_MAX_BYTES + 1} bytes is "
                       f"longer than {STRING_MAX_BYTES} bytes")
     assert value(infile) == "x" * STRING_MAX_BYTES
+    back()
     # a String setter on a Real, a Real getter on a String, an unknown value reference
     assert _raw_set_string(s, [s.vr["dt"]], [b"0.01"]) == FMI2_ERROR
     assert "variable dt (value reference 100) is of type Real, not String" in last()
+    back()
     assert call_status(s.fmu.getReal, [lib]) == FMI2_ERROR
     assert "variable discon_library (value reference 101) is of type String, not Real" in last()
+    back()
     assert _raw_set_string(s, [999], [b"a"]) == FMI2_ERROR
     assert last() == "fmi2SetString: unknown value reference 999"
+    back()
     # a NULL value array with n > 0
     vr_arr = (ctypes.c_uint * 1)(lib)
     assert call_status(s.fmu.fmi2SetString, s.fmu.component, vr_arr, 1, None) == FMI2_ERROR
@@ -247,7 +264,9 @@ def test_fmi3_set_string_and_misuse(tmp_path):
         fmu.doStep(0.0, 0.01)
         with pytest.raises(FMICallException):
             fmu.setString([vr["discon_infile"]], ["/elsewhere/DISCON.IN"])
-        fmu.terminate()
+        # the error made the instance Terminated (FMI 3.0 section 2.3.1): fmi3Terminate is refused
+        with pytest.raises(FMICallException):
+            fmu.terminate()
         fmu.freeInstance()
     finally:
         shutil.rmtree(d, ignore_errors=True)
