@@ -219,8 +219,12 @@ fn two_importers_in_one_process() {
             assert_eq!(f.step(t, 1e-3), OK);
         }
         if i == 100 {
-            // a rejected call on one instance is logged to its own logger only
+            // a rejected call on one instance is logged to its own logger only; it ends that
+            // instance's run (FMI 2.0 section 2.1.3) until the state taken before is restored
+            let saved = fs[1].get_state().unwrap();
             assert_eq!(fs[1].step(123.0, 1e-3), ERROR);
+            fs[1].resume(saved);
+            assert_eq!(fs[1].free_state(saved), OK);
         }
         t += 1e-3;
         let y0 = fs[0].outputs();
@@ -235,7 +239,8 @@ fn two_importers_in_one_process() {
             "{name}: foreign messages"
         );
         let errors = msgs.iter().filter(|m| m.status == ERROR).count();
-        assert_eq!(errors, usize::from(name == "B"), "{name}: {msgs:?}");
+        // B: the rejected step and the call `resume` makes to see the error state
+        assert_eq!(errors, 2 * usize::from(name == "B"), "{name}: {msgs:?}");
         f.assert_clean();
     }
 }

@@ -73,7 +73,8 @@ fn fmi2_the_parameter_file_round_trips_and_is_fixed_after_initialization() {
     assert!(inst.set_string(&[infile], &[other]).is_err());
     inst.get_string(&[infile], &mut got).unwrap();
     assert_eq!(got[0], path);
-    inst.terminate().unwrap();
+    // the refusal ended the run: state Error (FMI 2.0 section 2.1.3) refuses fmi2Terminate
+    assert!(inst.terminate().is_err());
 }
 
 /// The attributes of `<Float64>` the `fmi` crate 0.8 reads; it refuses the element with any
