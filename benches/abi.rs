@@ -35,7 +35,7 @@ type DoStep = unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
 
 const Q1: f64 = 768.7e3;
 const Q2: f64 = 7957.7;
-// value references of the contract (src/fmi2/table.rs)
+// value references of the contract (src/fmu/table.rs)
 const VR_Q: [u32; 2] = [1, 2];
 const VR_OUT: [u32; 7] = [10, 11, 12, 13, 14, 15, 16];
 const VR_MODEL: u32 = 100;

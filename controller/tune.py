@@ -45,7 +45,7 @@ YAML_FILE = HERE / "tune.yaml"
 DISCON_FILE = HERE / "DISCON.IN"
 OP_FILE = HERE / "rosco_operating_points.csv"
 
-# Rotor.fmu defaults (crates/rotor/src/fmi2/table.rs): tip radius, hub radius, air density.
+# Rotor.fmu defaults (crates/rotor/src/fmu/table.rs): tip radius, hub radius, air density.
 ROTOR_RADIUS = 38.5  # m
 HUB_RADIUS = 1.5  # m
 RHO = 1.225  # kg/m3

@@ -2,8 +2,8 @@
 //! after Liu, Zhao and Zheng, "Research on dynamical characteristics of wind turbine drive train
 //! with flexible shaft", with the corrections documented in `docs/model.md`.
 //!
-//! The crate is both a Rust library and, through [`fmi2`], the FMI 2.0 Co-Simulation FMU
-//! `Gearbox.fmu`.
+//! The crate is both a Rust library and, through [`fmu`], the FMU `Gearbox.fmu` (FMI 2.0 and
+//! 3.0, Co-Simulation and Model Exchange).
 //!
 //! ```
 //! use gearbox::{Drivetrain, Parameters};
@@ -25,11 +25,11 @@ pub mod solver;
 pub use drivetrain::{Drivetrain, Error, ExactMethod};
 pub use model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
 pub use model::system::{Output, Outputs};
-pub mod fmi2;
+pub mod fmu;
 
 // One binary per FMI version, from the same model: the default build exports the FMI 2.0
 // functions, `--features fmi3` the FMI 3.0 ones (the packager builds both).
 #[cfg(not(feature = "fmi3"))]
-fmi_layer::export_fmi2!(crate::fmi2::GearboxFmu);
+fmi_layer::export_fmi2!(crate::fmu::GearboxFmu);
 #[cfg(feature = "fmi3")]
-fmi_layer::export_fmi3!(crate::fmi2::GearboxFmu);
+fmi_layer::export_fmi3!(crate::fmu::GearboxFmu);

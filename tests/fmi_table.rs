@@ -2,7 +2,7 @@
 
 use fmi_layer::table::{Causality, Kind};
 use fmi_layer::Model;
-use gearbox::fmi2::GearboxFmu;
+use gearbox::fmu::GearboxFmu;
 use gearbox::{Drivetrain, Parameters};
 
 /// The names of `shared/design/interface.md`, which system files and scripts rely on.
@@ -202,7 +202,7 @@ fn readme_variable_table_is_the_generated_one() {
     let b = readme
         .find(end)
         .expect("README has the variables:end marker");
-    let generated = gearbox::fmi2::table::markdown();
+    let generated = gearbox::fmu::table::markdown();
     if std::env::var_os("UPDATE_README").is_some() {
         std::fs::write(
             path,

@@ -163,7 +163,7 @@ fn kept_outputs_follow_new_inputs() {
 #[test]
 fn kept_verdicts_keep_every_check() {
     use fmi_layer::instance::Instance;
-    use gearbox::fmi2::GearboxFmu;
+    use gearbox::fmu::GearboxFmu;
     let mut inst = Instance::<GearboxFmu>::new(Box::new(|_, _, _| {}), false);
     let (q, outs) = ([1u32, 2], [10u32, 11, 12, 13, 14, 15, 16]);
     let beta = [102u32];

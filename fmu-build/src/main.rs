@@ -107,15 +107,15 @@ impl Fmu {
 /// The FMUs of the workspace.
 fn fmus() -> Vec<Fmu> {
     vec![
-        Fmu::of::<gearbox::fmi2::GearboxFmu>(
+        Fmu::of::<gearbox::fmu::GearboxFmu>(
             "gearbox",
             Some("modelDescription/modelDescription.xml"),
         ),
-        Fmu::of::<rotor::fmi2::RotorFmu>("rotor-fmu", None),
-        Fmu::of::<generator::fmi2::GeneratorFmu>("generator-fmu", None),
+        Fmu::of::<rotor::fmu::RotorFmu>("rotor-fmu", None),
+        Fmu::of::<generator::fmu::GeneratorFmu>("generator-fmu", None),
         // ROSCO's library comes from its Linux wheel, and the bridge finds its resources with the
         // POSIX loader (dladdr): Controller.fmu is a Linux FMU.
-        Fmu::of::<controller::fmi2::ControllerFmu>("controller-fmu", None)
+        Fmu::of::<controller::fmu::ControllerFmu>("controller-fmu", None)
             .with_resources(resources::controller)
             .only_on(&[Os::Linux]),
     ]

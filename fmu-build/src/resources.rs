@@ -28,7 +28,7 @@ fn rosco_site_packages(root: &Path) -> Result<PathBuf> {
     let found = std::fs::read_dir(&lib).ok().and_then(|d| {
         d.flatten()
             .map(|e| e.path().join("site-packages"))
-            .find(|p| p.join(controller::fmi2::BUNDLED_LIBRARY).is_file())
+            .find(|p| p.join(controller::fmu::BUNDLED_LIBRARY).is_file())
     });
     found.ok_or_else(|| {
         format!(
@@ -46,8 +46,8 @@ fn read(path: &Path) -> Result<Vec<u8>> {
 pub fn controller(root: &Path) -> Result<Vec<Entry>> {
     let site = rosco_site_packages(root)?;
     let mut out = vec![(
-        format!("resources/{}", controller::fmi2::BUNDLED_LIBRARY),
-        read(&site.join(controller::fmi2::BUNDLED_LIBRARY))?,
+        format!("resources/{}", controller::fmu::BUNDLED_LIBRARY),
+        read(&site.join(controller::fmu::BUNDLED_LIBRARY))?,
     )];
     let libs = site.join("rosco.libs");
     let mut names: Vec<PathBuf> = std::fs::read_dir(&libs)
@@ -83,7 +83,7 @@ pub fn controller(root: &Path) -> Result<Vec<Entry>> {
             )
         })?;
     out.push(("resources/rosco/LICENSE".into(), read(&licence)?));
-    for f in [controller::fmi2::BUNDLED_INFILE, "Cp_Ct_Cq.txt"] {
+    for f in [controller::fmu::BUNDLED_INFILE, "Cp_Ct_Cq.txt"] {
         out.push((
             format!("resources/{f}"),
             read(&root.join("controller").join(f))?,

@@ -219,20 +219,20 @@ fn ssp_file(sys: &System) -> String {
 fn variables_of(id: &str) -> Option<&'static [Variable]> {
     let tables: [(&str, &'static [Variable]); 4] = [
         (
-            gearbox::fmi2::GearboxFmu::info().model_identifier,
-            gearbox::fmi2::GearboxFmu::variables(),
+            gearbox::fmu::GearboxFmu::info().model_identifier,
+            gearbox::fmu::GearboxFmu::variables(),
         ),
         (
-            rotor::fmi2::RotorFmu::info().model_identifier,
-            rotor::fmi2::RotorFmu::variables(),
+            rotor::fmu::RotorFmu::info().model_identifier,
+            rotor::fmu::RotorFmu::variables(),
         ),
         (
-            generator::fmi2::GeneratorFmu::info().model_identifier,
-            generator::fmi2::GeneratorFmu::variables(),
+            generator::fmu::GeneratorFmu::info().model_identifier,
+            generator::fmu::GeneratorFmu::variables(),
         ),
         (
-            controller::fmi2::ControllerFmu::info().model_identifier,
-            controller::fmi2::ControllerFmu::variables(),
+            controller::fmu::ControllerFmu::info().model_identifier,
+            controller::fmu::ControllerFmu::variables(),
         ),
     ];
     tables.iter().find(|(i, _)| *i == id).map(|(_, v)| *v)

@@ -25,7 +25,7 @@ use sys3::{
 };
 
 // The FMI 3.0 functions of Gearbox, linked into the including binary (`Api3::linked`).
-fmi_layer::export_fmi3!(gearbox::fmi2::GearboxFmu);
+fmi_layer::export_fmi3!(gearbox::fmu::GearboxFmu);
 
 pub const OK: fmi3Status = sys3::fmi3Status_fmi3OK;
 pub const WARNING: fmi3Status = sys3::fmi3Status_fmi3Warning;
@@ -33,7 +33,7 @@ pub const DISCARD: fmi3Status = sys3::fmi3Status_fmi3Discard;
 pub const ERROR: fmi3Status = sys3::fmi3Status_fmi3Error;
 pub const FATAL: fmi3Status = sys3::fmi3Status_fmi3Fatal;
 
-/// Value references of `Gearbox.fmu` (src/fmi2/table.rs; the FMI 3.0 archive uses the same).
+/// Value references of `Gearbox.fmu` (src/fmu/table.rs; the FMI 3.0 archive uses the same).
 pub mod vr3 {
     pub const Q1: u32 = 1;
     pub const Q2: u32 = 2;
@@ -206,7 +206,7 @@ api3! {
 
 /// The instantiation token of the linked model (what `modelDescription.xml` carries).
 pub fn token3() -> CString {
-    CString::new(fmi_layer::guid::<gearbox::fmi2::GearboxFmu>()).unwrap()
+    CString::new(fmi_layer::guid::<gearbox::fmu::GearboxFmu>()).unwrap()
 }
 
 // ---- the recording logger ----------------------------------------------------------------
@@ -515,13 +515,13 @@ impl Fmu3 {
 
     /// The instance behind `c` when the model is linked into this binary; `None` through a
     /// loaded library. Only for reading between FMI calls.
-    fn instance(&self) -> Option<&fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>> {
+    fn instance(&self) -> Option<&fmi_layer::instance::Instance<gearbox::fmu::GearboxFmu>> {
         // SAFETY: with the linked API, `c` is the `Box<Instance<GearboxFmu>>` that
         // `fmi_layer::fmi3::abi::instantiate` leaked (this binary's own types), alive until
         // `self` drops; the reference lives no longer than `&self`, and no FMI call on the
         // instance runs meanwhile (single-threaded, read between calls).
         self.is_linked().then(|| unsafe {
-            &*(self.c as *const fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>)
+            &*(self.c as *const fmi_layer::instance::Instance<gearbox::fmu::GearboxFmu>)
         })
     }
 

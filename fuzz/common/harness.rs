@@ -21,7 +21,7 @@ pub const DISCARD: fmi2Status = sys::fmi2Status_fmi2Discard;
 pub const ERROR: fmi2Status = sys::fmi2Status_fmi2Error;
 pub const FATAL: fmi2Status = sys::fmi2Status_fmi2Fatal;
 
-/// Value references of `Gearbox.fmu` (src/fmi2/table.rs).
+/// Value references of `Gearbox.fmu` (src/fmu/table.rs).
 pub mod vr {
     pub const Q1: u32 = 1;
     pub const Q2: u32 = 2;
@@ -146,7 +146,7 @@ api! {
 /// variable table once per process: it was a quarter of a fuzz execution's instructions.
 pub fn guid() -> CString {
     static GUID: std::sync::OnceLock<CString> = std::sync::OnceLock::new();
-    GUID.get_or_init(|| CString::new(fmi_layer::guid::<gearbox::fmi2::GearboxFmu>()).unwrap())
+    GUID.get_or_init(|| CString::new(fmi_layer::guid::<gearbox::fmu::GearboxFmu>()).unwrap())
         .clone()
 }
 
@@ -470,13 +470,13 @@ impl Fmu {
 
     /// The instance behind `c` when the model is linked into this binary; `None` through a
     /// loaded library. Only for reading between FMI calls.
-    fn instance(&self) -> Option<&fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>> {
+    fn instance(&self) -> Option<&fmi_layer::instance::Instance<gearbox::fmu::GearboxFmu>> {
         // SAFETY: with the linked API, `c` is the `Box<Instance<GearboxFmu>>` that
         // `fmi_layer::fmi2::abi::instantiate` leaked (this binary's own types), alive until
         // `self` drops; the reference lives no longer than `&self`, and no FMI call on the
         // instance runs meanwhile (the harness is single-threaded and reads between calls).
         self.is_linked().then(|| unsafe {
-            &*(self.c as *const fmi_layer::instance::Instance<gearbox::fmi2::GearboxFmu>)
+            &*(self.c as *const fmi_layer::instance::Instance<gearbox::fmu::GearboxFmu>)
         })
     }
 

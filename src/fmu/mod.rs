@@ -1,4 +1,5 @@
-//! `Gearbox.fmu`: the drive train as an FMI 2.0 Co-Simulation slave.
+//! The FMU glue of `Gearbox.fmu`: the drive train as an `fmi_layer::Model`, which the layer
+//! exports for FMI 2.0 and FMI 3.0, Co-Simulation and Model Exchange.
 //!
 //! [`table`] holds the variable table; [`GearboxFmu`] implements [`fmi_layer::Model`] over
 //! [`crate::Drivetrain`]; the generic FMI layer (`fmi-layer`) owns the C ABI, the state machine

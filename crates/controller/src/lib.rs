@@ -1,6 +1,6 @@
 //! A bridge from the FMI to the Bladed-style DISCON interface of wind-turbine controller
 //! libraries, with NREL's ROSCO as the first controller: as a Rust library ([`bridge`]) and,
-//! through [`fmi2`], the model of the FMI 2.0 Co-Simulation FMU `Controller.fmu` that closes the
+//! through [`fmu`], the model of the Co-Simulation FMU `Controller.fmu` (FMI 2.0 and 3.0) that closes the
 //! loop of the Rotor ↔ Gearbox ↔ Generator system.
 //!
 //! - [`swap`]: the `avrSWAP` records the bridge writes and reads;
@@ -8,7 +8,7 @@
 //!   (the crate's only `unsafe` code);
 //! - [`bridge`]: the sampled controller (first call with the real state, later calls every
 //!   controller time step, demands held);
-//! - [`fmi2`]: the variable table and the [`fmi_layer::Model`] implementation.
+//! - [`fmu`]: the variable table and the [`fmi_layer::Model`] implementation.
 //!
 //! See `docs/controller.md`.
 
@@ -17,5 +17,5 @@
 
 pub mod bridge;
 pub mod discon;
-pub mod fmi2;
+pub mod fmu;
 pub mod swap;

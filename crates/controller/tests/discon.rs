@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use controller::bridge::{Controller, ControllerConfig};
-use controller::fmi2::ControllerFmu;
+use controller::fmu::ControllerFmu;
 use controller::swap::Measurements;
 use fmi_layer::Model;
 
@@ -82,13 +82,13 @@ fn a_file_that_is_no_library_is_an_error() {
 
 #[test]
 fn the_fmu_model_outside_an_fmu_names_what_is_missing() {
-    if std::env::var_os(controller::fmi2::ENV_LIBRARY).is_some() {
+    if std::env::var_os(controller::fmu::ENV_LIBRARY).is_some() {
         return;
     }
     let mut m = ControllerFmu::new();
     let e = m.initialize(0.0).unwrap_err();
     assert!(
-        e.message.contains(controller::fmi2::ENV_LIBRARY),
+        e.message.contains(controller::fmu::ENV_LIBRARY),
         "{}",
         e.message
     );
@@ -226,7 +226,7 @@ fn fmu_states_that_would_need_the_library_memory_are_refused() {
     // the instance itself goes on
     m.do_step(0.03, 0.01).unwrap();
     assert_eq!(
-        m.get_integer(controller::fmi2::table::Var::Calls as u32)
+        m.get_integer(controller::fmu::table::Var::Calls as u32)
             .unwrap(),
         4
     );
@@ -237,18 +237,18 @@ fn several_calls_per_step_when_dt_is_below_the_step() {
     let lib = need_rosco!();
     let mut m = ControllerFmu::new();
     m.set_files(&lib, discon_in());
-    m.set_real(controller::fmi2::table::Var::Dt as u32, 0.005)
+    m.set_real(controller::fmu::table::Var::Dt as u32, 0.005)
         .unwrap();
     m.initialize(0.0).unwrap(); // call 0 at t = 0
     m.do_step(0.0, 0.02).unwrap(); // samples 0.005, 0.010, 0.015 in [0, 0.02)
     assert_eq!(
-        m.get_integer(controller::fmi2::table::Var::Calls as u32)
+        m.get_integer(controller::fmu::table::Var::Calls as u32)
             .unwrap(),
         4
     );
     m.do_step(0.02, 0.02).unwrap(); // 0.020 .. 0.035
     assert_eq!(
-        m.get_integer(controller::fmi2::table::Var::Calls as u32)
+        m.get_integer(controller::fmu::table::Var::Calls as u32)
             .unwrap(),
         8
     );
@@ -298,18 +298,18 @@ fn the_fmu_model_makes_the_final_call_once_and_refuses_to_step_after_it() {
         fmu.do_step(k as f64 * 0.01, 0.01).unwrap();
     }
     let calls = fmu
-        .get_integer(controller::fmi2::table::Var::Calls as u32)
+        .get_integer(controller::fmu::table::Var::Calls as u32)
         .unwrap();
     assert!(!fmu.finished());
     fmu.finish().unwrap();
     assert!(fmu.finished());
     let after = fmu
-        .get_integer(controller::fmi2::table::Var::Calls as u32)
+        .get_integer(controller::fmu::table::Var::Calls as u32)
         .unwrap();
     assert_eq!(after, calls + 1);
     fmu.finish().unwrap();
     assert_eq!(
-        fmu.get_integer(controller::fmi2::table::Var::Calls as u32)
+        fmu.get_integer(controller::fmu::table::Var::Calls as u32)
             .unwrap(),
         after
     );
@@ -319,7 +319,7 @@ fn the_fmu_model_makes_the_final_call_once_and_refuses_to_step_after_it() {
 
 // ---- The String parameters discon_library and discon_infile ----------------------------
 
-use controller::fmi2::table::Var;
+use controller::fmu::table::Var;
 
 #[test]
 fn the_file_parameters_start_empty_and_round_trip_through_the_model_and_its_state() {

@@ -1,5 +1,5 @@
 //! Electromagnetic torque of a 1.5 MW wind-turbine generator, as a Rust library ([`torque`])
-//! and, through [`fmi2`], the model of the FMI 2.0 Co-Simulation FMU `Generator.fmu` whose output `Q2` loads
+//! and, through [`fmu`], the model of the FMU `Generator.fmu` (FMI 2.0 and 3.0) whose output `Q2` loads
 //! `Gearbox.fmu`.
 //!
 //! ```
@@ -10,5 +10,5 @@
 
 #![warn(missing_docs)]
 
-pub mod fmi2;
+pub mod fmu;
 pub mod torque;

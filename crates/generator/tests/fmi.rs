@@ -4,8 +4,8 @@ use fmi_layer::instance::Instance;
 use fmi_layer::state::FmiState;
 use fmi_layer::status::Status;
 use fmi_layer::Model;
-use generator::fmi2::table::Var;
-use generator::fmi2::GeneratorFmu;
+use generator::fmu::table::Var;
+use generator::fmu::GeneratorFmu;
 
 fn instance() -> Instance<GeneratorFmu> {
     Instance::new(Box::new(|_: Status, _, _: &str| {}), false)

@@ -14,8 +14,8 @@ use std::time::Instant;
 
 use fmi_layer::Model;
 use rotor::aero::{Inflow, Rotor, RotorParameters, WarmStart};
-use rotor::fmi2::table::Var;
-use rotor::fmi2::RotorFmu;
+use rotor::fmu::table::Var;
+use rotor::fmu::RotorFmu;
 
 /// Time this thread has spent on a CPU, in ns (`/proc/thread-self/schedstat`, Linux): unlike
 /// the wall clock it does not count the time other processes hold the cores.

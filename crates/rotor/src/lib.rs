@@ -1,5 +1,5 @@
 //! Aerodynamic torque of a 1.5 MW-class three-blade wind-turbine rotor by blade elements, as a
-//! Rust library ([`aero`]) and, through [`fmi2`], the model of the FMI 2.0 Co-Simulation FMU `Rotor.fmu`
+//! Rust library ([`aero`]) and, through [`fmu`], the model of the FMU `Rotor.fmu` (FMI 2.0 and 3.0)
 //! whose output `Q1` drives `Gearbox.fmu`.
 //!
 //! ```
@@ -14,4 +14,4 @@
 
 pub mod aero;
 pub mod brent;
-pub mod fmi2;
+pub mod fmu;

@@ -5,8 +5,8 @@ use fmi_layer::state::FmiState;
 use fmi_layer::status::Status;
 use fmi_layer::Model;
 use rotor::aero::{Inflow, Rotor, RotorParameters, WarmStart, RATED_TORQUE};
-use rotor::fmi2::table::Var;
-use rotor::fmi2::RotorFmu;
+use rotor::fmu::table::Var;
+use rotor::fmu::RotorFmu;
 
 fn instance() -> Instance<RotorFmu> {
     Instance::new(Box::new(|_: Status, _, _: &str| {}), false)

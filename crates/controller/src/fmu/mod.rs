@@ -1,5 +1,6 @@
-//! `Controller.fmu`: a DISCON controller library (NREL's ROSCO by default) as an FMI 2.0
-//! Co-Simulation slave.
+//! The FMU glue of `Controller.fmu`: a DISCON controller library (NREL's ROSCO by default) as
+//! an `fmi_layer::Model`, which the layer exports for FMI 2.0 and FMI 3.0 Co-Simulation (a
+//! sampled controller has no Model Exchange).
 //!
 //! [`table`] holds the variable table; [`ControllerFmu`] implements [`fmi_layer::Model`] over
 //! [`crate::bridge::Controller`].

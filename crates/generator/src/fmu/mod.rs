@@ -1,4 +1,5 @@
-//! `Generator.fmu`: the generator torque law as an FMI 2.0 Co-Simulation slave.
+//! The FMU glue of `Generator.fmu`: the generator torque law as an `fmi_layer::Model`, which
+//! the layer exports for FMI 2.0 and FMI 3.0, Co-Simulation and Model Exchange.
 //!
 //! [`table`] holds the variable table; [`GeneratorFmu`] implements [`fmi_layer::Model`] over
 //! [`crate::torque`]. Without lag the outputs are algebraic in `omega_gen`; with `tau > 0` the

@@ -1,4 +1,5 @@
-//! `Rotor.fmu`: the blade-element rotor as an FMI 2.0 Co-Simulation slave.
+//! The FMU glue of `Rotor.fmu`: the blade-element rotor as an `fmi_layer::Model`, which the
+//! layer exports for FMI 2.0 and FMI 3.0, Co-Simulation and Model Exchange.
 //!
 //! [`table`] holds the variable table; [`RotorFmu`] implements [`fmi_layer::Model`] over
 //! [`crate::aero`]. The outputs are algebraic in the inputs and evaluated lazily: setting an
