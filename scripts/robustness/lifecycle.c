@@ -97,6 +97,9 @@ int main(int argc, char **argv) {
     const fmi2Boolean yes = fmi2True;
     fmi2Real y[7];
     CHECK(fmi2DoStep(c, 0, 1e-3, fmi2True) == fmi2Error); /* wrong state */
+    /* the error ended the run (state Error, FMI 2.0 section 2.1.3): fmi2Reset starts it anew */
+    CHECK(fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) == fmi2Error);
+    CHECK(fmi2Reset(c) == fmi2OK);
     CHECK(fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) == fmi2OK);
     CHECK(fmi2EnterInitializationMode(c) == fmi2OK);
     CHECK(fmi2SetBoolean(c, &preload, 1, &yes) == fmi2OK);
@@ -116,9 +119,15 @@ int main(int argc, char **argv) {
     }
     CHECK(fmi2GetReal(c, out, 7, y) == fmi2OK);
     const fmi2Real nan = 0.0 / 0.0;
+    /* each refusal puts the instance in state Error; the state taken before resumes it */
+    fmi2FMUstate earlier = NULL;
+    CHECK(fmi2GetFMUstate(c, &earlier) == fmi2OK);
     CHECK(fmi2SetReal(c, q, 1, &nan) == fmi2Error);
+    CHECK(fmi2SetFMUstate(c, earlier) == fmi2OK);
     CHECK(fmi2DoStep(c, t, -1, fmi2True) == fmi2Error);
+    CHECK(fmi2SetFMUstate(c, earlier) == fmi2OK);
     CHECK(fmi2GetReal(c, NULL, 7, y) == fmi2Error);
+    CHECK(fmi2FreeFMUstate(c, &earlier) == fmi2OK && earlier == NULL);
     size_t n = 0;
     CHECK(fmi2SerializedFMUstateSize(c, s, &n) == fmi2OK);
     fmi2Byte *buf = malloc(n);
