@@ -4,7 +4,7 @@
 //! sizes in turn and a new h every step. Prints figures; asserts nothing about time.
 //!
 //! `cargo bench --bench abi` (build the FMU first: `cargo run --release -p fmu-build`; without it
-//! the bench loads `target/release/libgearbox.so`).
+//! the bench loads `target/release/libgearbox_fmu.so`, from `cargo build --release -p gearbox-fmu`).
 
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::hint::black_box;
@@ -67,7 +67,7 @@ fn load() -> Lib {
             source: fmu.display().to_string(),
         };
     }
-    let so = root.join("target/release/libgearbox.so");
+    let so = root.join("target/release/libgearbox_fmu.so");
     let lib = unsafe { libloading::Library::new(&so) }.unwrap_or_else(|e| {
         panic!(
             "neither target/fmu/Gearbox.fmu nor {} ({e}): run `cargo run --release -p fmu-build`",

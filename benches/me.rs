@@ -1,7 +1,7 @@
 //! Cost of one Model Exchange right-hand side through the C ABI: ns per
 //! `fmi2SetContinuousStates` (16 states) + `fmi2GetDerivatives` (16 derivatives), the pair a
 //! variable-step solver calls for every evaluation, for the full chain and the two-mass model.
-//! The FMI functions are the `extern "C"` ones of the `gearbox` rlib linked into this binary (the
+//! The FMI functions are the `extern "C"` ones the harness exports into this binary (the
 //! same symbols the FMU's shared library exports). Prints figures; asserts nothing about time.
 //!
 //! `cargo bench --bench me`

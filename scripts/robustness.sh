@@ -17,8 +17,8 @@ out=target/robustness
 mkdir -p "$out"
 
 echo "== build the FMU binary"
-cargo build --release -q -p gearbox
-so=target/release/libgearbox.so
+cargo build --release -q -p gearbox-fmu
+so=target/release/libgearbox_fmu.so
 # the binary inside the packaged FMU when there is one (what importers load)
 if [ -f target/fmu/Gearbox.fmu ] && command -v unzip >/dev/null; then
   unzip -o -q -j target/fmu/Gearbox.fmu binaries/linux64/Gearbox.so -d "$out" && so="$out/Gearbox.so"

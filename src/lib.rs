@@ -26,10 +26,3 @@ pub use drivetrain::{Drivetrain, Error, ExactMethod};
 pub use model::params::{ModelKind, ParameterError, Parameters, SolverKind, SunShaftGeometry};
 pub use model::system::{Output, Outputs};
 pub mod fmu;
-
-// One binary per FMI version, from the same model: the default build exports the FMI 2.0
-// functions, `--features fmi3` the FMI 3.0 ones (the packager builds both).
-#[cfg(not(feature = "fmi3"))]
-fmi_layer::export_fmi2!(crate::fmu::GearboxFmu);
-#[cfg(feature = "fmi3")]
-fmi_layer::export_fmi3!(crate::fmu::GearboxFmu);

@@ -225,7 +225,7 @@ const ME_CONTRACT: &[(F, &[St], &[St], u32)] = &[
 /// Number of continuous states `Gearbox` exports (x[1]..x[16]).
 const NX: usize = 16;
 
-/// The Model Exchange functions, linked from the `gearbox` rlib (the harness's [`harness::Api`]
+/// The Model Exchange functions, exported into this binary by the harness (the harness's [`harness::Api`]
 /// carries the functions both interfaces share).
 mod me {
     use super::sys::{fmi2Boolean, fmi2Component, fmi2EventInfo, fmi2Real, fmi2Status};

@@ -4,6 +4,8 @@
 //! Fuzz crash inputs live in `fuzz/regressions/<target>/` and are replayed here through the
 //! same decoders the fuzz targets use (`fuzz/common/harness.rs`).
 
+mod common;
+
 #[path = "../fuzz/common/harness.rs"]
 mod harness;
 
@@ -150,45 +152,34 @@ fn eight_threads_give_bit_identical_results() {
     }
 }
 
-/// A copy of the FMU's shared library under a new name, so that `dlopen` loads a second,
-/// independent image into this process.
+/// Two copies of the FMU's shared library (the Linux binary of the archive under test,
+/// [`common::archives`]) under new names, so that `dlopen` loads two independent images into
+/// this process.
 fn shared_library_copies() -> Option<(PathBuf, PathBuf)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let exe = std::env::current_exe().ok()?;
-    let deps = exe.parent()?;
-    let candidates = [
-        deps.join("libgearbox.so"),
-        deps.parent()?.join("libgearbox.so"),
-        root.join("target/release/libgearbox.so"),
-    ];
-    let so = candidates.iter().find(|p| p.is_file())?;
+    let fmu = common::archives().join("Gearbox.fmu");
     let dir = std::env::temp_dir().join(format!("gearbox-two-importers-{}", std::process::id()));
     std::fs::create_dir_all(&dir).ok()?;
-    let a = dir.join("importer-a.so");
-    let b = dir.join("importer-b.so");
-    std::fs::copy(so, &a).ok()?;
-    // the second image: the binary inside the packaged FMU when it is there, else another copy
-    let fmu = root.join("target/fmu/Gearbox.fmu");
-    let from_fmu = fmu.is_file()
-        && std::process::Command::new("unzip")
+    let copies = (dir.join("importer-a.so"), dir.join("importer-b.so"));
+    for copy in [&copies.0, &copies.1] {
+        let unzipped = std::process::Command::new("unzip")
             .args(["-o", "-q", "-j"])
             .arg(&fmu)
             .arg("binaries/linux64/Gearbox.so")
             .arg("-d")
             .arg(&dir)
             .status()
-            .is_ok_and(|s| s.success())
-        && std::fs::rename(dir.join("Gearbox.so"), &b).is_ok();
-    if !from_fmu {
-        std::fs::copy(so, &b).ok()?;
+            .is_ok_and(|s| s.success());
+        if !unzipped || std::fs::rename(dir.join("Gearbox.so"), copy).is_err() {
+            return None;
+        }
     }
-    Some((a, b))
+    Some(copies)
 }
 
 #[test]
 fn two_importers_in_one_process() {
     let Some((a, b)) = shared_library_copies() else {
-        eprintln!("SKIP: no libgearbox.so built next to the tests (cargo build --release)");
+        eprintln!("SKIP: the Linux binary of the test archive could not be unzipped");
         return;
     };
     // SAFETY: the files are FMI 2.0 binaries of this crate.

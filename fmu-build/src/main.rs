@@ -108,7 +108,7 @@ impl Fmu {
 fn fmus() -> Vec<Fmu> {
     vec![
         Fmu::of::<gearbox::fmu::GearboxFmu>(
-            "gearbox",
+            "gearbox-fmu",
             Some("modelDescription/modelDescription.xml"),
         ),
         Fmu::of::<rotor::fmu::RotorFmu>("rotor-fmu", None),

@@ -1,6 +1,6 @@
 //! Shared by the fuzz targets (`fuzz/fuzz_targets/*.rs`), `tests/robustness.rs` and
 //! `tests/conformance.rs` (each includes this file with `#[path]`): the FMI 2.0 C API of
-//! `Gearbox` as a table of function pointers (linked from the `gearbox` rlib, or loaded with
+//! `Gearbox` as a table of function pointers (exported into this binary below, or loaded with
 //! `dlopen` from a shared library), a recording logger that checks every callback it gets, and
 //! the byte decoders of the three fuzz targets. A crash input of a fuzz target is replayed in
 //! `tests/robustness.rs` through the very same decoder.
@@ -10,6 +10,10 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
 pub use fmi_layer::fmi2::abi::sys;
+
+// The FMI 2.0 functions of Gearbox, exported into this binary as `crates/gearbox-fmu` exports
+// them into Gearbox.so (and as `fmi3.rs` does for FMI 3.0): `Api::linked` calls them.
+fmi_layer::export_fmi2!(gearbox::fmu::GearboxFmu);
 use sys::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
@@ -67,7 +71,7 @@ macro_rules! api {
         }
 
         impl Api {
-            /// The functions of the `gearbox` rlib linked into this binary.
+            /// The functions exported into this binary by `export_fmi2!` above.
             pub fn linked() -> Api {
                 Api { $( $field: linked::$sym, )* }
             }
@@ -446,7 +450,7 @@ impl Fmu {
         assert_eq!(self.free_state(s), OK);
         b
     }
-    /// Whether this instance runs in the `gearbox` rlib linked into this binary (not in a
+    /// Whether this instance runs in the functions exported into this binary (not in a
     /// shared library loaded with `dlopen`).
     pub fn is_linked(&self) -> bool {
         self.api.get_version as usize == Api::linked().get_version as usize

@@ -1,5 +1,5 @@
 //! What the importer-side tests share: the FMU archives under test, packaged from the current
-//! sources by the packager itself, once per test binary: `fmu-build --only gearbox` with
+//! sources by the packager itself, once per test binary: `fmu-build --only gearbox-fmu` with
 //! `FMU_PLATFORMS=linux` into `target/fmu-tests/` (the host's binary only; `target/fmu/` keeps the
 //! full archives), with every check the packager makes of a distributed archive. So a plain
 //! `cargo test` in a fresh clone needs nothing built first.
@@ -22,14 +22,14 @@ pub fn archives() -> PathBuf {
             let status = Command::new(&cargo)
                 .current_dir(&root)
                 .args(["run", "--release", "-q", "-p", "fmu-build", "--"])
-                .args(["--only", "gearbox", "--out-dir"])
+                .args(["--only", "gearbox-fmu", "--out-dir"])
                 .arg(&out)
                 .env("FMU_PLATFORMS", "linux")
                 .status()
                 .map_err(|e| format!("cannot run {cargo}: {e}"))?;
             if !status.success() {
                 return Err(format!(
-                    "FMU_PLATFORMS=linux cargo run --release -p fmu-build -- --only gearbox \
+                    "FMU_PLATFORMS=linux cargo run --release -p fmu-build -- --only gearbox-fmu \
                      --out-dir {} failed ({status})",
                     out.display()
                 ));
