@@ -481,7 +481,9 @@ impl Model for GearboxFmu {
 
     /// Inputs and outputs by slot; the outputs from the one evaluation of y = C x + D u the
     /// running model keeps until its state or inputs change. Before initialization, as
-    /// [`Model::get_reals`].
+    /// [`Model::get_reals`]. Inline: the FMI functions that call it on every step are compiled
+    /// in the cdylib crate `gearbox-fmu`.
+    #[inline(always)]
     fn get_slots(&self, vrs: &[u32], slots: &[u16], out: &mut [f64]) -> ModelResult<()> {
         let Some(sim) = &self.sim else {
             return self.get_reals(vrs, out);
@@ -549,6 +551,7 @@ impl Model for GearboxFmu {
         Ok(())
     }
 
+    #[inline] // called on every step from the cdylib crate (see `get_slots`)
     fn do_step(&mut self, _t: f64, h: f64) -> ModelResult<()> {
         let sim = self
             .sim
