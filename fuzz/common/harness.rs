@@ -1047,7 +1047,7 @@ pub fn run_params(data: &[u8]) {
     // A refused value puts the instance in state Error (FMI 2.0 section 2.1.3); the importer
     // here restores the state after the last accepted value and goes on.
     let mut saved = f.get_state().unwrap();
-    let mut refused = |s: fmi2Status| {
+    let mut keep_or_restore = |s: fmi2Status| {
         if s == ERROR {
             f.resume(saved);
         } else {
@@ -1071,9 +1071,9 @@ pub fn run_params(data: &[u8]) {
             }
         };
         valid_status(s, "fmi2Set* of a parameter");
-        refused(s);
+        keep_or_restore(s);
     }
-    refused(f.get_reals(&[vr::I_P, vr::N]).err().unwrap_or(OK));
+    keep_or_restore(f.get_reals(&[vr::I_P, vr::N]).err().unwrap_or(OK));
     assert_eq!(f.setup(0.0), OK);
     assert_eq!(f.enter(), OK);
     let (q1, q2) = (b.f64(), b.f64());

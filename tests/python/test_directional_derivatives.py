@@ -42,6 +42,7 @@ class Instance:
 
     def __init__(self, md, unzipped, me, model, beta):
         self.md = md
+        self.ended_by_error = False  # set by a test that leaves the instance in state Error
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.messages = []
         cls, ident = (FMU2Model, md.modelExchange) if me else (FMU2Slave, md.coSimulation)
@@ -123,7 +124,7 @@ class Instance:
     def free(self):
         # An instance that returned fmi2Error is in state Error (FMI 2.0 section 2.1.3), where
         # fmi2Terminate is not allowed: it is freed at once.
-        if not getattr(self, "ended_by_error", False):
+        if not self.ended_by_error:
             self.fmu.terminate()
         self.fmu.freeInstance()
 

@@ -126,17 +126,20 @@ def test_fmpy_fmi3_an_error_terminates_a_discard_does_not(tmp_path):
         fmu.freeInstance()
 
 
-def test_libcosim_stops_the_run_at_an_error(fmu_path, vr):
+def test_libcosim_stops_the_run_at_an_error(fmu_path, vr, capfd):
     """libcosim (libcosimpy) sets an overridden input before each step; Q1 = NaN is refused
-    with fmi2Error, the step fails, and so does every later step: the run has ended."""
+    with fmi2Error and the step fails. The next step, with Q1 released, fails too, and the FMU's
+    own message (libcosim logs it to the console) says why: the instance is in state Error."""
     libcosimpy = pytest.importorskip("libcosimpy")
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
     assert libcosimpy
+    log_output_level(CosimLogLevel.ERROR)
     ex = CosimExecution.from_step_size(step_size=1_000_000)
     slave = CosimLocalSlave(fmu_path=str(fmu_path), instance_name="gearbox")
     idx = ex.add_local_slave(local_slave=slave)
@@ -150,7 +153,11 @@ def test_libcosim_stops_the_run_at_an_error(fmu_path, vr):
     m_before = last.last_real_values(idx, [vr["M"]])[0]
     assert np.isfinite(m_before)
     assert manip.slave_real_values(idx, [vr["Q1"]], [math.nan])
+    capfd.readouterr()
     assert not ex.step(1), "the step with a refused input fails"
+    assert "fmi2SetReal: Q1 = NaN is not finite" in "".join(capfd.readouterr())
     assert manip.reset_variables(idx, CosimVariableType.REAL, [vr["Q1"]])
-    assert not ex.step(1), "the instance is in state Error: no later step either"
+    assert not ex.step(1), "no later step either"
+    later = "".join(capfd.readouterr())
+    assert "fmi2SetReal: illegal call sequence: called in state Error" in later, later
     assert last.last_real_values(idx, [vr["M"]])[0] == m_before
